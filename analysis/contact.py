@@ -1,0 +1,57 @@
+"""Theory of the linear spring-dashpot contact, and the model a run used.
+
+The decks derive the model in decks/common/contact_model.in and print one
+line, ``CONTACT MODEL: name value ...``; `read_contact_model` reads it back
+from a run directory, so analysis never retypes a derived number.
+
+Overlap x(t) of one contact with effective mass m_eff, spring kn and damping
+rate gamman (force = -kn x - m_eff gamman x'), starting at x = 0 with
+approach speed v:
+    w0 = sqrt(kn/m_eff),  beta = gamman/2,  w = sqrt(w0^2 - beta^2)
+    x(t) = (v/w) exp(-beta t) sin(w t),  contact time tc = pi/w,
+    restitution e = exp(-beta tc).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .trajectory import TrajectoryError
+
+
+def contact_time(kn: float, m_eff: float, e: float) -> float:
+    """Duration [T] of a contact that ends with restitution e (exact)."""
+    return float(np.sqrt(np.pi**2 + np.log(e) ** 2) * np.sqrt(m_eff / kn))
+
+
+def damping_rate(kn: float, m_eff: float, e: float) -> float:
+    """gamman [1/T] that gives restitution e for this m_eff."""
+    return float(-2.0 * np.log(e) / contact_time(kn, m_eff, e))
+
+
+def peak_overlap(v: float, kn: float, m_eff: float, e: float) -> float:
+    """Largest overlap [L] of a contact met at approach speed v (exact)."""
+    w0 = np.sqrt(kn / m_eff)
+    beta = 0.5 * damping_rate(kn, m_eff, e)
+    w = np.sqrt(w0**2 - beta**2)
+    t_peak = np.arctan2(w, beta) / w
+    return float(v / w * np.exp(-beta * t_peak) * np.sin(w * t_peak))
+
+
+def undamped_overlap(v: float, kn: float, m_eff: float) -> float:
+    """v sqrt(m_eff/kn) [L]: the overlap scale the decks' tolerance bounds."""
+    return float(v * np.sqrt(m_eff / kn))
+
+
+def read_contact_model(rundir: str | Path) -> dict[str, float]:
+    """The derived contact model printed by a run (screen.log)."""
+    screen = Path(rundir) / "screen.log"
+    if not screen.is_file():
+        raise TrajectoryError(f"{screen}: missing engine output")
+    for line in screen.read_text(errors="replace").splitlines():
+        if line.startswith("CONTACT MODEL:"):
+            words = line.split(":", 1)[1].split()
+            return {k: float(v) for k, v in zip(words[::2], words[1::2])}
+    raise TrajectoryError(f"{screen}: no CONTACT MODEL line; did the deck "
+                          "include decks/common/contact_model.in?")

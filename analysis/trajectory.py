@@ -1,0 +1,131 @@
+"""Read the trajectories and run records that the decks write.
+
+Every deck writes ``traj.dump`` (LAMMPS text dump: id type x y z vx vy vz
+radius, sorted by id) in its run directory, and the runner writes
+``done.json`` when the run has finished. Dumps are read with MDAnalysis's
+LAMMPSDUMP reader, without unit conversion: the decks use reduced units
+(lengths in box sides L, times in L*sqrt(m/kT)).
+"""
+from __future__ import annotations
+
+import json
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+class TrajectoryError(Exception):
+    """A trajectory or run record is missing, unfinished or truncated."""
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Disk positions and velocities of every frame, in id order.
+
+    steps: (F,) time-step numbers; ids: (N,) atom ids;
+    pos, vel: (F, N, 2) x and y [L], [L/T];
+    radius: (F, N) [L]; types: (F, N) atom types.
+    """
+
+    path: Path
+    steps: np.ndarray
+    ids: np.ndarray
+    pos: np.ndarray
+    vel: np.ndarray
+    radius: np.ndarray
+    types: np.ndarray
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.steps)
+
+    @property
+    def n_atoms(self) -> int:
+        return len(self.ids)
+
+
+def _scan_headers(path: Path) -> tuple[int, np.ndarray]:
+    """(atoms per frame, (F, 2) lower box bounds in x and y) of a dump.
+
+    MDAnalysis indexes a dump by its line count and would fail, or silently
+    misread, on a frame cut off by a killed run; this reads the headers and
+    checks the line count. It also keeps the box's lower bounds, which
+    MDAnalysis subtracts from every position.
+    """
+    frames, natoms, lines, lower = 0, None, 0, []
+    with open(path) as fh:
+        for line in fh:
+            lines += 1
+            if line.startswith("ITEM: BOX BOUNDS"):
+                lower.append([float(next(fh).split()[0]),
+                              float(next(fh).split()[0])])
+                lines += 2
+            elif line.startswith("ITEM: NUMBER OF ATOMS"):
+                n = int(next(fh))
+                lines += 1
+                if natoms is None:
+                    natoms = n
+                elif n != natoms:
+                    raise TrajectoryError(
+                        f"{path}: frame {frames} has {n} atoms, the first "
+                        f"had {natoms}; every frame must hold every disk")
+                frames += 1
+    if natoms is None:
+        raise TrajectoryError(f"{path}: empty trajectory (no frame)")
+    per_frame = 9 + natoms
+    if lines != frames * per_frame or len(lower) != frames:
+        raise TrajectoryError(
+            f"{path}: truncated trajectory: {lines} lines for {frames} "
+            f"frames of {natoms} atoms (expected {frames * per_frame})")
+    return natoms, np.array(lower)
+
+
+def read_dump(path: str | Path) -> Trajectory:
+    """Read a whole dump written by decks/*/dump.in into memory."""
+    import MDAnalysis as mda
+
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryError(f"{path}: missing trajectory file")
+    _, lower = _scan_headers(path)
+    n_frames = len(lower)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # MDAnalysis guesses masses etc.
+        universe = mda.Universe(str(path), topology_format="LAMMPSDUMP",
+                                format="LAMMPSDUMP", convert_units=False, dt=1.0,
+                                additional_columns=["radius", "type"])
+    traj = universe.trajectory
+    if len(traj) != n_frames:
+        raise TrajectoryError(f"{path}: MDAnalysis sees {len(traj)} frames, "
+                              f"the file holds {n_frames}")
+    steps = np.empty(n_frames, dtype=np.int64)
+    n = universe.atoms.n_atoms
+    pos = np.empty((n_frames, n, 2))
+    vel = np.empty((n_frames, n, 2))
+    radius = np.empty((n_frames, n))
+    types = np.empty((n_frames, n), dtype=np.int64)
+    for k, ts in enumerate(traj):
+        steps[k] = ts.data["step"]
+        pos[k] = ts.positions[:, :2] + lower[k]
+        vel[k] = ts.velocities[:, :2]
+        radius[k] = ts.data["radius"]
+        types[k] = ts.data["type"]
+    ids = np.asarray(universe.atoms.ids, dtype=np.int64)
+    return Trajectory(path, steps, ids, pos, vel, radius, types)
+
+
+def read_run(rundir: str | Path) -> dict:
+    """The runner's record of a finished run; refuses unfinished runs."""
+    done = Path(rundir) / "done.json"
+    if not done.is_file():
+        raise TrajectoryError(f"{rundir}: the run has not finished "
+                              "(no done.json); its outputs may be partial")
+    return json.loads(done.read_text())
+
+
+def load_run(rundir: str | Path) -> tuple[dict, Trajectory]:
+    """The record and trajectory of a finished run."""
+    record = read_run(rundir)
+    return record, read_dump(Path(rundir) / "traj.dump")

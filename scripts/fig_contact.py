@@ -1,0 +1,124 @@
+"""Figure `contact`: the soft contact model against hard-disk collisions.
+
+    python scripts/fig_contact.py FIGURES/contact DEFAULT_SPC RUNDIR ...
+
+RUNDIRs are decks/collision.in runs (made by `make contact`); DEFAULT_SPC
+is the contact model's default steps per contact. Panels:
+(a) restitution against dt/tc, the mean over contact phases and the range
+of single collisions, per engine and contact kind, with the guard's limit
+and the default; (b) e against impact speed at the default dt;
+(c) contact time and (d) peak overlap against theory.
+"""
+from __future__ import annotations
+
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import collision, contact, trajectory  # noqa: E402
+from scripts import figio  # noqa: E402
+
+STYLE = {("lammps", "pair"): ("C0", "o"), ("lammps", "wall"): ("C1", "s"),
+         ("liggghts", "pair"): ("C2", "^"), ("liggghts", "wall"): ("C3", "v")}
+
+
+def measure_run(rundir: Path) -> dict:
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    var = record["variables"]
+    kind, copies = var["kind"], int(var["copies"])
+    hits = collision.measure(traj, kind, copies, model["dt"])
+    m_eff = model["m"] / 2 if kind == "pair" else model["m"]
+    v = float(var["v"])
+    e = np.array([h.e for h in hits])
+    tc_theory = contact.contact_time(model["kn"], m_eff, model["e"])
+    return {
+        "engine": record["engine"], "engine_version": record["engine_version"],
+        "kind": kind, "v": v, "steps_per_contact": float(var["steps_per_contact"]),
+        "dt_over_tc": model["dt"] / tc_theory, "e_target": model["e"],
+        "e_mean": e.mean(), "e_min": e.min(), "e_max": e.max(),
+        "contact_time_over_theory": np.mean([h.contact_time for h in hits]) / tc_theory,
+        "peak_overlap_over_theory": np.mean([h.peak_overlap for h in hits])
+        / contact.peak_overlap(v, model["kn"], m_eff, model["e"]),
+        "peak_overlap_over_D": max(h.peak_overlap for h in hits) / model["D"],
+        "max_dt_over_tc": model["max_dt_over_tc"],
+    }
+
+
+def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
+    rows = [measure_run(Path(d)) for d in rundirs]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    ax_dt, ax_v, ax_tc, ax_ov = axes.ravel()
+    groups = defaultdict(list)
+    for r in rows:
+        groups[(r["engine"], r["kind"])].append(r)
+    for (engine, kind), rs in sorted(groups.items()):
+        colour, marker = STYLE[(engine, kind)]
+        label = f"{engine}, {'disk-disk' if kind == 'pair' else 'disk-floor'}"
+        sweep = sorted((r for r in rs if r["v"] == 5.0),
+                       key=lambda r: -r["steps_per_contact"])
+        x = np.array([1 / r["steps_per_contact"] for r in sweep])
+        e_t = sweep[0]["e_target"]
+        ax_dt.plot(x, [abs(r["e_mean"] / e_t - 1) for r in sweep], marker=marker,
+                   color=colour, label=f"{label}: phase mean")
+        ax_dt.plot(x, [max(r["e_max"] / e_t - 1, 1 - r["e_min"] / e_t) for r in sweep],
+                   marker=marker, color=colour, ls=":", mfc="none",
+                   label=f"{label}: worst collision")
+        speeds = sorted((r for r in rs if r["steps_per_contact"] == default_spc),
+                        key=lambda r: r["v"])
+        ax_v.errorbar([r["v"] for r in speeds], [r["e_mean"] for r in speeds],
+                      yerr=[[r["e_mean"] - r["e_min"] for r in speeds],
+                            [r["e_max"] - r["e_mean"] for r in speeds]],
+                      marker=marker, color=colour, capsize=3, label=label)
+        ax_tc.plot(x, [r["contact_time_over_theory"] for r in sweep],
+                   marker=marker, color=colour, label=label)
+        ax_ov.plot(x, [r["peak_overlap_over_theory"] for r in sweep],
+                   marker=marker, color=colour, label=label)
+    limit = rows[0]["max_dt_over_tc"]
+    for ax in (ax_dt, ax_tc, ax_ov):
+        ax.set_xscale("log")
+        ax.set_xticks([0.02, 0.05, 0.1, 0.2, 0.5], ["0.02", "0.05", "0.1", "0.2", "0.5"])
+        ax.minorticks_off()
+        ax.axvline(limit, color="k", ls="--", lw=1)
+        ax.axvline(1 / default_spc, color="k", ls=":", lw=1)
+        ax.axvline(2 / np.pi, color="r", ls="-", lw=0.8)
+        ax.set_xlabel("dt / tc (tc: disk-disk contact; disk-floor lasts sqrt(2) longer)")
+    ax_dt.set_yscale("log")
+    ax_dt.axhline(1e-3, color="grey", lw=0.8)
+    ax_dt.axhline(1.0 / rows[0]["e_target"] - 1, color="r", lw=0.8, ls="-.")
+    ax_dt.set_ylabel("|e measured / e asked - 1|")
+    ax_dt.set_title("(a) restitution error; grey 0.1%, red -. e = 1 (energy gain)\n"
+                    "-- guard limit, : default, red |: Verlet limit dt = 2/w0 = 0.64 tc",
+                    fontsize=9)
+    ax_dt.legend(fontsize=6, ncol=2)
+    ax_v.axhline(rows[0]["e_target"], color="grey", lw=0.8)
+    ax_v.set_xlabel("impact speed v")
+    ax_v.set_ylabel("e (mean, range over phases)")
+    ax_v.set_title(f"(b) e against speed at dt = tc/{default_spc:.0f} "
+                   "(the engines agree to print precision)", fontsize=9)
+    ax_tc.axhline(1.0, color="grey", lw=0.8)
+    ax_tc.set_ylabel("contact time / theory")
+    ax_tc.set_title("(c) contact time", fontsize=9)
+    ax_ov.axhline(1.0, color="grey", lw=0.8)
+    ax_ov.set_ylabel("peak overlap / theory")
+    ax_ov.set_title("(d) peak overlap", fontsize=9)
+    fig.suptitle("Hooke spring-dashpot disks, e = %.2f: how well a soft contact "
+                 "reproduces a hard collision" % rows[0]["e_target"])
+    fig.tight_layout()
+    figio.save(fig, stem, {
+        "description": "collision tests of decks/common/contact_model.in "
+                       "(16 contact phases per point)",
+        "default_steps_per_contact": default_spc,
+        "max_dt_over_tc": limit,
+        "engines": figio.engines([{"engine": r["engine"],
+                                   "engine_version": r["engine_version"]} for r in rows]),
+        "points": rows,
+    })
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], float(sys.argv[2]), sys.argv[3:])

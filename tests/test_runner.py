@@ -1,0 +1,109 @@
+"""The runner: engines, MPI ranks, failures, and what counts as finished."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from analysis import trajectory
+from conftest import ENGINES, REPO, runner
+
+RUN_PY = [sys.executable, str(REPO / "scripts" / "run.py")]
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_two_ranks_make_one_two_rank_job(run_deck, engine):
+    """NP=2 is one job on a 2-rank grid, not two serial copies (each of
+    which would report a 1 by 1 by 1 grid)."""
+    rundir = run_deck("collision.in", engine, np=2)
+    record = trajectory.read_run(rundir)
+    grid = record["processor_grid"]
+    assert grid[0] * grid[1] * grid[2] == 2
+    screen = (rundir / "screen.log").read_text()
+    assert screen.count("MPI processor grid") == 1
+    assert record["engine"] == engine
+    assert record["engine_version"].startswith(engine.upper())
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+@pytest.mark.parametrize("engine", ENGINES)
+def test_failing_deck_shows_engine_error(tmp_path, engine, np_ranks):
+    """A deck that fails mid-way: exit status non-zero, the engine's own
+    ERROR line on stderr (LIGGGHTS under MPI included), no done.json."""
+    deck = tmp_path / "broken.in"
+    deck.write_text(f"include {REPO}/decks/{engine}/setup.in\n"
+                    "region box block 0 1 0 1 -0.5 0.5\n"
+                    "create_box 2 box\n"
+                    "no_such_command 1 2 3\n")
+    result = subprocess.run(
+        RUN_PY + [str(deck), str(tmp_path / "r"), "--engine", engine,
+                  "--np", str(np_ranks), "--quiet"],
+        capture_output=True, text=True, timeout=120)
+    assert result.returncode != 0
+    assert "ERROR: Unknown command: no_such_command" in result.stderr
+    assert not (tmp_path / "r" / "done.json").exists()
+
+
+LONG_DECK = """# a run that lasts until it is killed
+units lj
+atom_style atomic
+region box block 0 20 0 20 0 20
+create_box 1 box
+create_atoms 1 random 4000 12345 box
+mass 1 1.0
+pair_style soft 1.0
+pair_coeff * * 1.0
+thermo 100
+run 100000000
+"""
+
+
+def test_killed_run_is_not_done(tmp_path):
+    """Kill the runner mid-run: the engine dies with it, no done.json is
+    written, and a previous done.json was removed when the run started."""
+    deck = tmp_path / "long.in"
+    deck.write_text(LONG_DECK)
+    rundir = tmp_path / "r"
+    rundir.mkdir()
+    (rundir / "done.json").write_text("{}")  # a stale record of an old run
+    proc = subprocess.Popen(RUN_PY + [str(deck), str(rundir), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    screen = rundir / "screen.log"
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if screen.exists() and "Step" in screen.read_text():
+            break
+        time.sleep(0.2)
+    else:
+        proc.kill()
+        pytest.fail("the long run never started")
+    assert not (rundir / "done.json").exists()
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=30)
+    assert proc.returncode != 0
+    assert not (rundir / "done.json").exists()
+    time.sleep(0.5)
+    left = subprocess.run(["pgrep", "-f", str(deck)], capture_output=True)
+    assert left.returncode == 1, "the engine outlived the runner"
+
+
+def make(*args, cwd=REPO):
+    return subprocess.run(["make", "--no-print-directory", *args], cwd=cwd,
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_make_reruns_unfinished_runs(tmp_path):
+    """make takes a run as finished only through its done.json: with the
+    record gone (as after a kill) and the other outputs left, it reruns."""
+    runs = f"RUNS={tmp_path}"
+    target = f"{tmp_path}/collision/lammps_pair_v5_spc20/done.json"
+    first = make(runs, target)
+    assert first.returncode == 0, first.stderr
+    assert make("-q", runs, target).returncode == 0  # up to date
+    os.remove(target)
+    assert (tmp_path / "collision/lammps_pair_v5_spc20/traj.dump").exists()
+    assert make("-q", runs, target).returncode == 1  # must be rebuilt
+    again = make(runs, target)
+    assert again.returncode == 0 and "run.py" in again.stdout
