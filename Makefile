@@ -20,7 +20,6 @@ PY      := $(VENV)/bin/python
 VENV_OK := $(VENV)/.installed
 LIGGGHTS_OK := /usr/bin/liggghts /usr/bin/mpirun.openmpi
 RUN     := $(PY) scripts/run.py
-SITE    = $(shell $(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 export PYTHONPATH := $(CURDIR)
 export MPLBACKEND := Agg
 
@@ -48,7 +47,8 @@ $(VENV_OK): requirements.txt scripts/lammps_mpi_preload.pth
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -r requirements.txt
 	# `import lammps` needs the wheel's libmpi.so.12 loaded first
-	cp scripts/lammps_mpi_preload.pth "$(SITE)/"
+	cp scripts/lammps_mpi_preload.pth \
+	  "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/"
 	$(PY) -c 'import lammps; lammps.lammps(cmdargs=["-log","none","-screen","none"]).close()'
 	touch $@
 
