@@ -13,6 +13,9 @@ NP      ?= 1#            MPI ranks per run
 RUNS    ?= runs#         where run directories go (one per run)
 FIGURES ?= figures#      where figure PNG + JSON go
 PYTEST_ARGS ?=#          extra pytest arguments, e.g. -k contact
+SIDE    ?= 30#           settling: lattice side, N = SIDE^2 disks
+E       ?= 0.95#         restitution of the scenes
+SEED    ?= 15485863#     random seed (LIGGGHTS wants a prime > 10000)
 
 # ---- tools -------------------------------------------------------------------
 VENV    := .venv
@@ -25,7 +28,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact clean-runs
+.PHONY: help figures test venv liggghts contact settle clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -33,12 +36,15 @@ help:
 	@echo "  make figures     every figure (installs what it needs)"
 	@echo "  make test        the test suite, on both engines"
 	@echo "  make contact     figures/contact: restitution, contact time and overlap vs dt/tc"
+	@echo "  make settle      figures/settle: the lattice settles into a triangular packing"
 	@echo "  make venv        the Python venv with the pinned LAMMPS wheel"
 	@echo "  make liggghts    LIGGGHTS 3.8 and OpenMPI from Debian (apt)"
 	@echo "  make clean-runs  delete $(RUNS)/"
 	@echo
 	@echo "Variables: ENGINE=lammps|liggghts (now $(ENGINE)), NP=<MPI ranks> (now $(NP)),"
-	@echo "           RUNS=<dir> (now $(RUNS)), FIGURES=<dir> (now $(FIGURES)), PYTEST_ARGS=..."
+	@echo "           SIDE=<lattice side> (now $(SIDE)), E=<restitution> (now $(E)),"
+	@echo "           SEED=<prime> (now $(SEED)), RUNS=<dir> (now $(RUNS)),"
+	@echo "           FIGURES=<dir> (now $(FIGURES)), PYTEST_ARGS=..."
 
 # ---- installation ------------------------------------------------------------
 venv: $(VENV_OK)
@@ -67,6 +73,18 @@ $(RUNS)/collision/%/done.json: decks/collision.in $(DECKS_COMMON) | $(VENV_OK) $
 	  -v steps_per_contact $(patsubst spc%,%,$(call field,4,$*)) \
 	  -v allow_unstable_dt 1 -v vmax 15 -v copies 16
 
+# runs/settle/ENGINE_sSIDE_eE_tTMAX_seedSEED_npNP
+$(RUNS)/settle/%/done.json: decks/settle.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGGHTS_OK)
+	$(RUN) $< $(@D) --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,6,$*)) \
+	  -v side $(patsubst s%,%,$(call field,2,$*)) -v e $(patsubst e%,%,$(call field,3,$*)) \
+	  -v t_max $(patsubst t%,%,$(call field,4,$*)) -v seed $(patsubst seed%,%,$(call field,5,$*))
+
+# A file that names a figure's inputs, rewritten only when they change, so
+# that a figure is rebuilt when ENGINE (or another setting) changes.
+inputs_stamp = $(shell mkdir -p $(RUNS)/.inputs; f=$(RUNS)/.inputs/$1; \
+  [ "$$(cat $$f 2>/dev/null)" = "$2" ] || echo "$2" > $$f; echo $$f)
+
 # ---- figures -----------------------------------------------------------------
 # the contact model's default steps per contact, read from its deck
 DEFAULT_SPC    := $(shell awk '$$1 == "variable" && $$2 == "steps_per_contact" {print $$4}' decks/common/contact_model.in)
@@ -81,7 +99,18 @@ $(FIGURES)/contact.png: scripts/fig_contact.py $(wildcard analysis/*.py) \
                         $(addsuffix /done.json,$(sort $(CONTACT_RUNS)))
 	$(PY) scripts/fig_contact.py $(FIGURES)/contact $(DEFAULT_SPC) $(sort $(CONTACT_RUNS))
 
-figures: contact
+# the settled bed every later scene starts from, and its elastic contrast
+# (e = 1), run for t = 1: longer than the inelastic bed needs to settle
+SETTLED  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e$(E)_t6_seed$(SEED)_np$(NP)
+ELASTIC  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e1_t1_seed$(SEED)_np$(NP)
+
+settle: $(FIGURES)/settle.png
+$(FIGURES)/settle.png: scripts/fig_settle.py $(wildcard analysis/*.py) \
+                       $(SETTLED)/done.json $(ELASTIC)/done.json \
+                       $(call inputs_stamp,settle,$(SETTLED) $(ELASTIC))
+	$(PY) scripts/fig_settle.py $(FIGURES)/settle $(SETTLED) $(ELASTIC)
+
+figures: contact settle
 
 # ---- tests -------------------------------------------------------------------
 test: $(VENV_OK) $(LIGGGHTS_OK)

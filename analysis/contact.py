@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .trajectory import TrajectoryError
+from .trajectory import read_printed
 
 
 def contact_time(kn: float, m_eff: float, e: float) -> float:
@@ -46,12 +46,4 @@ def undamped_overlap(v: float, kn: float, m_eff: float) -> float:
 
 def read_contact_model(rundir: str | Path) -> dict[str, float]:
     """The derived contact model printed by a run (screen.log)."""
-    screen = Path(rundir) / "screen.log"
-    if not screen.is_file():
-        raise TrajectoryError(f"{screen}: missing engine output")
-    for line in screen.read_text(errors="replace").splitlines():
-        if line.startswith("CONTACT MODEL:"):
-            words = line.split(":", 1)[1].split()
-            return {k: float(v) for k, v in zip(words[::2], words[1::2])}
-    raise TrajectoryError(f"{screen}: no CONTACT MODEL line; did the deck "
-                          "include decks/common/contact_model.in?")
+    return read_printed(rundir, "CONTACT MODEL")

@@ -129,3 +129,16 @@ def load_run(rundir: str | Path) -> tuple[dict, Trajectory]:
     """The record and trajectory of a finished run."""
     record = read_run(rundir)
     return record, read_dump(Path(rundir) / "traj.dump")
+
+
+def read_printed(rundir: str | Path, tag: str) -> dict[str, float]:
+    """The numbers a deck printed as one line "TAG: name value name value"
+    (screen.log), e.g. the derived contact model or a scene's parameters."""
+    screen = Path(rundir) / "screen.log"
+    if not screen.is_file():
+        raise TrajectoryError(f"{screen}: missing engine output")
+    for line in screen.read_text(errors="replace").splitlines():
+        if line.startswith(f"{tag}:"):
+            words = line.split(":", 1)[1].split()
+            return {k: float(v) for k, v in zip(words[::2], words[1::2])}
+    raise TrajectoryError(f"{screen}: no {tag} line")

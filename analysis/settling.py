@@ -1,0 +1,73 @@
+"""Observables of a settling run (decks/settle.in).
+
+The deck writes energy.txt (t, kinetic energy per disk, centre-of-mass
+height) and overlap.txt (t, largest disk-disk and disk-wall overlap) beside
+its trajectory. Times are in tau = L sqrt(m/kT), energies in kT.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import structure
+from .trajectory import Trajectory, TrajectoryError
+
+WALL_MARGIN = 2.0  # disks within this many D of a side wall are left out of
+                   # the bottom density: the box is not a whole number of D
+                   # wide, so the lattice meets the walls with gaps
+
+
+def read_columns(path: str | Path, n_columns: int) -> np.ndarray:
+    """(rows, n_columns) of a whitespace table with a # header line."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryError(f"{path}: missing file")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    if data.size == 0:
+        raise TrajectoryError(f"{path}: empty file")
+    if data.shape[1] != n_columns:
+        raise TrajectoryError(f"{path}: {data.shape[1]} columns, expected "
+                              f"{n_columns} (truncated?)")
+    return data
+
+
+def settle_time(t: np.ndarray, ke: np.ndarray, threshold: float,
+                t_min: float = 0.0) -> float:
+    """First time after t_min at which the kinetic energy per disk is below
+    threshold (nan if never)."""
+    below = np.flatnonzero((t >= t_min) & (ke < threshold))
+    return float(t[below[0]]) if below.size else float("nan")
+
+
+def bottom_density(pos: np.ndarray, D: float, width: float,
+                   n_layers: int = 5) -> float:
+    """Number density / n_c of the bottom n_layers, away from the side walls."""
+    h = structure.ROW * D
+    x0, x1 = WALL_MARGIN * D, width - WALL_MARGIN * D
+    inside = (pos[:, 0] > x0) & (pos[:, 0] < x1) & (pos[:, 1] < n_layers * h)
+    return float(inside.sum() / ((x1 - x0) * n_layers * h)
+                 / structure.close_packing_density(D))
+
+
+def bed_summary(pos: np.ndarray, radius: np.ndarray, D: float, L: float) -> dict:
+    """The paper's observables of one configuration in an L-wide box."""
+    psi6 = structure.hexatic_order(pos, D)
+    lay = structure.layers(pos, D, L, psi6)
+    top = structure.top_height(pos, radius, D)
+    return {
+        "psi6": psi6,
+        "layers": lay,
+        "bottom_density_over_nc": bottom_density(pos, D, L),
+        "bottom_density_full_width_over_nc": float(lay.density[:5].mean()),
+        "ordered_layers": structure.ordered_layers(lay),
+        "filled_layers": int(np.sum(lay.count > 0)),
+        "top_height_over_L": top / L,
+        "mean_order": float(np.abs(psi6).mean()),
+        "crystalline_fraction": float(np.mean(structure.crystalline(pos, D, psi6))),
+    }
+
+
+def kinetic_energy_per_disk(traj: Trajectory, m: float) -> np.ndarray:
+    """(F,) kinetic energy per disk of every frame [kT when m = kT = 1]."""
+    return 0.5 * m * (traj.vel**2).sum(axis=2).mean(axis=1)

@@ -1,0 +1,154 @@
+"""Figure `settle`: the square lattice settles into a triangular packing.
+
+    python scripts/fig_settle.py FIGURES/settle SETTLED_RUN ELASTIC_RUN
+
+SETTLED_RUN is decks/settle.in at the paper's parameters (e = 0.95);
+ELASTIC_RUN the same deck with e = 1, run as long. Panels: the initial
+lattice, the settled bed and the elastic gas coloured by |psi6|; density
+and order per layer; kinetic energy against time.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.collections import EllipseCollection
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import contact, settling, structure, trajectory  # noqa: E402
+from scripts import figio  # noqa: E402
+
+PAPER = {"bottom_density_over_nc": "within a few % of 1",
+         "ordered_layers": 27, "top_height_over_L": 0.85}
+
+
+def load(rundir: Path) -> dict:
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    scene = trajectory.read_printed(rundir, "SETTLE PARAMETERS")
+    result = trajectory.read_printed(rundir, "SETTLE RESULT")
+    energy = settling.read_columns(rundir / "energy.txt", 3)
+    overlap = settling.read_columns(rundir / "overlap.txt", 3)
+    D, L = model["D"], scene["L"]
+    final = settling.bed_summary(traj.pos[-1], traj.radius[-1], D, L)
+    return dict(record=record, traj=traj, model=model, scene=scene,
+                result=result, energy=energy, overlap=overlap, final=final,
+                D=D, L=L)
+
+
+def draw_bed(ax, pos, D, L, colour, title):
+    disks = EllipseCollection(np.full(len(pos), D), np.full(len(pos), D),
+                              np.zeros(len(pos)), offsets=pos, units="x",
+                              offset_transform=ax.transData, cmap="viridis",
+                              edgecolors="none")
+    disks.set_array(colour)
+    disks.set_clim(0, 1)
+    ax.add_collection(disks)
+    ax.plot([0, 0, L, L, 0], [L, 0, 0, L, L], color="k", lw=1)
+    ax.set_xlim(-0.02, L + 0.02)
+    ax.set_ylim(-0.02, L + 0.02)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    return disks
+
+
+def main(stem: str, settled_dir: str, elastic_dir: str) -> None:
+    run = load(Path(settled_dir))
+    gas = load(Path(elastic_dir))
+    D, L = run["D"], run["L"]
+    t_settle = run["result"]["t"] if run["result"]["settled"] else float("nan")
+    frame_times = (run["traj"].steps - run["traj"].steps[0]) * run["model"]["dt"]
+
+    fig = plt.figure(figsize=(13, 9), layout="constrained")
+    grid = fig.add_gridspec(2, 3)
+    ax_init, ax_bed, ax_gas = (fig.add_subplot(grid[0, k]) for k in range(3))
+    ax_den, ax_ord, ax_ke = (fig.add_subplot(grid[1, k]) for k in range(3))
+
+    initial = run["traj"].pos[0]
+    draw_bed(ax_init, initial, D, L, np.abs(structure.hexatic_order(initial, D)),
+             f"(a) t = 0: {len(initial)} disks on a square lattice, kT = 1")
+    disks = draw_bed(ax_bed, run["traj"].pos[-1], D, L, np.abs(run["final"]["psi6"]),
+                     f"(b) e = {run['model']['e']:g}, settled at t = {t_settle:.2f}")
+    gas_time = (gas["traj"].steps[-1] - gas["traj"].steps[0]) * gas["model"]["dt"]
+    draw_bed(ax_gas, gas["traj"].pos[-1], D, L, np.abs(gas["final"]["psi6"]),
+             f"(c) e = {gas['model']['e']:g} at t = {gas_time:.2f}: hot and expanded,\n"
+             "crystalline only where the column compresses it")
+    fig.colorbar(disks, ax=ax_gas, label="|psi6|", shrink=0.8)
+
+    for case, style, label in ((run, "C0", f"e = {run['model']['e']:g}"),
+                               (gas, "C3", f"e = {gas['model']['e']:g}")):
+        lay = case["final"]["layers"]
+        ax_den.step(lay.density, lay.y / L, where="mid", color=style, label=label)
+        ax_ord.plot(lay.crystalline, lay.y / L, marker=".", color=style,
+                    label=f"{label}: crystalline fraction")
+        ax_ord.plot(lay.order, lay.y / L, ls=":", color=style,
+                    label=f"{label}: mean |psi6|")
+        t, ke = case["energy"][:, 0], case["energy"][:, 1]
+        ax_ke.semilogy(t, ke, color=style, label=label)
+    ax_den.axvline(1.0, color="grey", lw=0.8)
+    ax_den.set_xlabel("number density per layer / n_c")
+    ax_den.set_ylabel("height y / L")
+    ax_den.set_title(f"(d) density; bottom 5 layers, away from walls:\n"
+                     f"{run['final']['bottom_density_over_nc']:.3f} n_c", fontsize=9)
+    ax_den.legend(fontsize=8)
+    ax_ord.axvline(structure.ORDERED_FRACTION, color="grey", ls="--", lw=0.8)
+    ax_ord.set_xlabel("per layer")
+    ax_ord.set_ylabel("height y / L")
+    ax_ord.set_title(f"(e) order: {run['final']['ordered_layers']} vs "
+                     f"{gas['final']['ordered_layers']} ordered layers;\n"
+                     f"top at {run['final']['top_height_over_L']:.3f} L", fontsize=9)
+    ax_ord.set_xlim(0, 1.02)
+    ax_ord.legend(fontsize=7, loc="upper left")
+    ke_limit = run["result"]["ke_limit"]
+    ax_ke.axhline(ke_limit, color="grey", ls="--", lw=0.8)
+    ax_ke.axvline(t_settle, color="C0", ls=":", lw=0.8)
+    ax_ke.set_xlabel("t / tau")
+    ax_ke.set_ylabel("kinetic energy per disk / kT")
+    ax_ke.set_title(f"(f) energy; at rest below {ke_limit:.2g}\n"
+                    f"= {run['scene']['ke_rest']:g} m g D", fontsize=9)
+    ax_ke.legend(fontsize=8)
+    fig.suptitle(f"Settling under gravity, g = {run['model']['g']:g}, D = {D:g} L "
+                 f"(alpha = mgD/kT = {run['model']['g'] * D:g}); "
+                 f"{run['record']['engine']}", fontsize=11)
+
+    def stats(case):
+        f = case["final"]
+        return {k: f[k] for k in ("bottom_density_over_nc",
+                                  "bottom_density_full_width_over_nc",
+                                  "ordered_layers", "filled_layers",
+                                  "top_height_over_L", "mean_order",
+                                  "crystalline_fraction")} | {
+            "peak_overlap_disk_disk_over_D": case["overlap"][:, 1].max() / D,
+            "peak_overlap_disk_wall_over_D": case["overlap"][:, 2].max() / D,
+            "layer_y_over_L": f["layers"].y / L,
+            "layer_density_over_nc": f["layers"].density,
+            "layer_order": f["layers"].order,
+            "layer_crystalline_fraction": f["layers"].crystalline,
+            "energy_t": case["energy"][:, 0],
+            "energy_ke_per_disk": case["energy"][:, 1],
+        }
+
+    settled = stats(run)
+    figio.save(fig, stem, {
+        **{k: settled[k] for k in ("bottom_density_over_nc", "ordered_layers",
+                                   "top_height_over_L")},
+        "settle_time": t_settle,
+        "engine": run["record"]["engine"],
+        "engine_version": run["record"]["engine_version"],
+        "np": run["record"]["np"],
+        "parameters": {**run["scene"], **run["model"]},
+        "paper": PAPER,
+        "order_criterion": {"coherence": structure.COHERENCE,
+                            "min_abs_psi6": structure.MIN_PSI6,
+                            "min_solid_bonds": structure.MIN_SOLID_BONDS,
+                            "ordered_fraction": structure.ORDERED_FRACTION},
+        "settled": settled,
+        "elastic": stats(gas) | {"e": gas["model"]["e"], "t_end": gas_time},
+        "frame_times": frame_times,
+    })
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])

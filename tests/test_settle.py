@@ -1,0 +1,127 @@
+"""The settling scene at the paper's parameters (900 disks, e = 0.95, g = 40,
+D = 0.03 L, kT = 1), on both engines and on 1 and 2 ranks.
+
+Tolerances: the engines and rank counts use different random streams once
+the disks collide (floating-point order differs), so two settled beds are
+two samples of one process; they agree when the number of ordered layers
+is within 3 (of about 28), the top heights within 0.02 L, and the
+coarse-grained density profiles (2 D kernel, below 0.6 L) within 0.03 n_c
+on average. Single layers are not compared: a grain boundary moves a few
+disks from one band to the next. (Measured: 0.007 between the engines,
+0.014 between 1 and 2 ranks; the elastic bed differs by 0.18.)
+"""
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from analysis import contact, settling, structure, trajectory
+from conftest import REPO, runner
+
+TOLERANCE = 0.01  # the contact model's default overlap_tol, in D
+
+
+def settle(tmp, engine, np_ranks=1, **variables):
+    name = f"{engine}-np{np_ranks}-" + "-".join(f"{k}{v}" for k, v in variables.items())
+    rundir = tmp / name
+    runner.run(REPO / "decks" / "settle.in", rundir, engine, np_ranks,
+               {k: str(v) for k, v in variables.items()}, echo=None)
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    scene = trajectory.read_printed(rundir, "SETTLE PARAMETERS")
+    return {
+        "dir": rundir, "model": model,
+        "result": trajectory.read_printed(rundir, "SETTLE RESULT"),
+        "energy": settling.read_columns(rundir / "energy.txt", 3),
+        "overlap": settling.read_columns(rundir / "overlap.txt", 3),
+        "bed": settling.bed_summary(traj.pos[-1], traj.radius[-1],
+                                    model["D"], scene["L"]),
+        "n_frames": traj.n_frames, "n_atoms": traj.n_atoms,
+    }
+
+
+@pytest.fixture(scope="module")
+def beds(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("settle")
+    out = {"lammps": settle(tmp, "lammps")}
+    out["lammps-np2"] = settle(tmp, "lammps", 2)
+    out["liggghts"] = settle(tmp, "liggghts")
+    # the elastic contrast runs exactly as long as the inelastic bed took
+    out["elastic"] = settle(tmp, "lammps", e=1.0,
+                            t_max=out["lammps"]["result"]["t"])
+    return out
+
+
+@pytest.mark.parametrize("which", ["lammps", "liggghts", "lammps-np2"])
+def test_bed_matches_the_paper(beds, which):
+    bed = beds[which]
+    assert bed["n_atoms"] == 900
+    assert bed["result"]["settled"] == 1
+    b = bed["bed"]
+    assert abs(b["bottom_density_over_nc"] - 1.0) < 0.05  # paper: a few %
+    assert b["ordered_layers"] >= 20                       # paper: about 27
+    assert 0.6 < b["top_height_over_L"] < 0.9              # paper: 0.85
+
+
+@pytest.mark.parametrize("which", ["lammps", "liggghts"])
+def test_energy_decays_to_rest(beds, which):
+    t, ke = beds[which]["energy"][:, 0], beds[which]["energy"][:, 1]
+    limit = beds[which]["result"]["ke_limit"]
+    assert ke[-1] < limit
+    # after the fall has peaked, it decays on average: each quarter of the
+    # remaining run holds less energy than the one before
+    rest = ke[np.argmax(ke):]
+    quarters = [q.mean() for q in np.array_split(rest, 4)]
+    assert np.all(np.diff(quarters) < 0), quarters
+
+
+@pytest.mark.parametrize("which", ["lammps", "liggghts", "elastic"])
+def test_peak_overlap_within_tolerance(beds, which):
+    D = beds[which]["model"]["D"]
+    overlap = beds[which]["overlap"]
+    assert overlap[:, 1].max() < TOLERANCE * D  # disk-disk
+    assert overlap[:, 2].max() < TOLERANCE * D  # disk-wall
+
+
+def test_elastic_disks_stay_a_hot_gas(beds):
+    """e = 1 for as long as e = 0.95 needs to settle: the energy stays above
+    the initial kT, the bed stays expanded, and it holds far fewer ordered
+    layers. (Not none: at g = 40 the column's weight compresses the bottom of
+    the hot gas beyond the hard-disk freezing density; see README.)"""
+    gas, bed = beds["elastic"], beds["lammps"]
+    assert gas["result"]["settled"] == 0
+    assert gas["energy"][:, 1].min() > 0.5   # in kT; rest is ~1e-4
+    assert gas["energy"][-1, 1] > 1.0        # heated by the fall
+    assert gas["bed"]["top_height_over_L"] > bed["bed"]["top_height_over_L"] + 0.1
+    assert gas["bed"]["ordered_layers"] < 0.5 * bed["bed"]["ordered_layers"]
+    assert gas["bed"]["crystalline_fraction"] < 0.5 * bed["bed"]["crystalline_fraction"]
+
+
+def profile(bed):
+    _, traj = trajectory.load_run(bed["dir"])
+    return structure.density_profile(traj.pos[-1][:, 1], bed["model"]["D"],
+                                     1.0, 0.6, smoothing=2.0)[1]
+
+
+@pytest.mark.parametrize("other", ["liggghts", "lammps-np2"])
+def test_statistics_agree(beds, other):
+    a, b = beds["lammps"]["bed"], beds[other]["bed"]
+    assert abs(a["ordered_layers"] - b["ordered_layers"]) <= 3
+    assert np.mean(np.abs(profile(beds["lammps"]) - profile(beds[other]))) < 0.03
+    assert abs(a["top_height_over_L"] - b["top_height_over_L"]) < 0.02
+
+
+def test_notebook_runs(tmp_path):
+    """notebooks/settle.py on a small bed (144 disks in a 0.4 L box)."""
+    small = {"side": 12, "L": 0.4}
+    settled = settle(tmp_path, "lammps", **small)
+    elastic = settle(tmp_path, "lammps", e=1.0, t_max=settled["result"]["t"], **small)
+    env = dict(os.environ, SETTLED_RUN=str(settled["dir"]),
+               ELASTIC_RUN=str(elastic["dir"]), MPLBACKEND="Agg")
+    result = subprocess.run([sys.executable, str(REPO / "notebooks" / "settle.py")],
+                            cwd=REPO, env=env, capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert "ordered layers: elastic" in result.stdout
