@@ -16,6 +16,8 @@ PYTEST_ARGS ?=#          extra pytest arguments, e.g. -k contact
 SIDE    ?= 30#           settling: lattice side, N = SIDE^2 disks
 E       ?= 0.95#         restitution of the scenes
 SEED    ?= 15485863#     random seed (LIGGGHTS wants a prime > 10000)
+HOLES   ?= 7 10 12#      hopper: hole widths in D (fig6)
+G       ?= 40#           gravity of the scenes (the paper's stated value)
 
 # ---- tools -------------------------------------------------------------------
 VENV    := .venv
@@ -28,7 +30,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact settle clean-runs
+.PHONY: help figures test venv liggghts contact settle fig5 fig6 bench-settle clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -37,13 +39,17 @@ help:
 	@echo "  make test        the test suite, on both engines"
 	@echo "  make contact     figures/contact: restitution, contact time and overlap vs dt/tc"
 	@echo "  make settle      figures/settle: the lattice settles into a triangular packing"
+	@echo "  make fig5        paper fig 5: flow patterns through a 10 D hole (+ fig5.gif)"
+	@echo "  make fig6        paper fig 6: exit velocity against time, HOLES (in D)"
+	@echo "  make bench-settle  benchmark: settling on both engines, 1 and 2 ranks"
 	@echo "  make venv        the Python venv with the pinned LAMMPS wheel"
 	@echo "  make liggghts    LIGGGHTS 3.8 and OpenMPI from Debian (apt)"
 	@echo "  make clean-runs  delete $(RUNS)/"
 	@echo
 	@echo "Variables: ENGINE=lammps|liggghts (now $(ENGINE)), NP=<MPI ranks> (now $(NP)),"
 	@echo "           SIDE=<lattice side> (now $(SIDE)), E=<restitution> (now $(E)),"
-	@echo "           SEED=<prime> (now $(SEED)), RUNS=<dir> (now $(RUNS)),"
+	@echo "           SEED=<prime> (now $(SEED)), HOLES=<widths in D> (now $(HOLES)),"
+	@echo "           G=<gravity> (now $(G)), RUNS=<dir> (now $(RUNS)),"
 	@echo "           FIGURES=<dir> (now $(FIGURES)), PYTEST_ARGS=..."
 
 # ---- installation ------------------------------------------------------------
@@ -73,12 +79,26 @@ $(RUNS)/collision/%/done.json: decks/collision.in $(DECKS_COMMON) | $(VENV_OK) $
 	  -v steps_per_contact $(patsubst spc%,%,$(call field,4,$*)) \
 	  -v allow_unstable_dt 1 -v vmax 15 -v copies 16
 
-# runs/settle/ENGINE_sSIDE_eE_tTMAX_seedSEED_npNP
+# runs/settle/ENGINE_sSIDE_eE_gG_tTMAX_seedSEED_npNP
 $(RUNS)/settle/%/done.json: decks/settle.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGGHTS_OK)
 	$(RUN) $< $(@D) --engine $(call field,1,$*) \
-	  --np $(patsubst np%,%,$(call field,6,$*)) \
+	  --np $(patsubst np%,%,$(call field,7,$*)) \
 	  -v side $(patsubst s%,%,$(call field,2,$*)) -v e $(patsubst e%,%,$(call field,3,$*)) \
-	  -v t_max $(patsubst t%,%,$(call field,4,$*)) -v seed $(patsubst seed%,%,$(call field,5,$*))
+	  -v g $(patsubst g%,%,$(call field,4,$*)) -v t_max $(patsubst t%,%,$(call field,5,$*)) \
+	  -v seed $(patsubst seed%,%,$(call field,6,$*))
+
+# runs/hopper/ENGINE_sSIDE_eE_gG_seedSEED_aA_npNP starts from the settled bed
+# runs/settle/ENGINE_sSIDE_eE_gG_t6_seedSEED_np1
+bed_of = $(RUNS)/settle/$(subst $(SPACE),_,$(wordlist 1,4,$(subst _, ,$1)))_t6_$(call field,5,$1)_np1
+SPACE := $(subst ,, )
+.SECONDEXPANSION:
+$(RUNS)/hopper/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
+                            | $(VENV_OK) $(LIGGGHTS_OK)
+	$(RUN) $< $(@D) --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,7,$*)) --require $(call bed_of,$*) \
+	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
+	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
+	  -v a $(patsubst a%,%,$(call field,6,$*))
 
 # A file that names a figure's inputs, rewritten only when they change, so
 # that a figure is rebuilt when ENGINE (or another setting) changes.
@@ -101,8 +121,8 @@ $(FIGURES)/contact.png: scripts/fig_contact.py $(wildcard analysis/*.py) \
 
 # the settled bed every later scene starts from, and its elastic contrast
 # (e = 1), run for t = 1: longer than the inelastic bed needs to settle
-SETTLED  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e$(E)_t6_seed$(SEED)_np$(NP)
-ELASTIC  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e1_t1_seed$(SEED)_np$(NP)
+SETTLED  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_t6_seed$(SEED)_np$(NP)
+ELASTIC  := $(RUNS)/settle/$(ENGINE)_s$(SIDE)_e1_g$(G)_t1_seed$(SEED)_np$(NP)
 
 settle: $(FIGURES)/settle.png
 $(FIGURES)/settle.png: scripts/fig_settle.py $(wildcard analysis/*.py) \
@@ -110,7 +130,26 @@ $(FIGURES)/settle.png: scripts/fig_settle.py $(wildcard analysis/*.py) \
                        $(call inputs_stamp,settle,$(SETTLED) $(ELASTIC))
 	$(PY) scripts/fig_settle.py $(FIGURES)/settle $(SETTLED) $(ELASTIC)
 
-figures: contact settle
+hopper_run = $(RUNS)/hopper/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a$1_np$(NP)
+FIG6_RUNS := $(foreach a,$(HOLES),$(call hopper_run,$(a)))
+FIG5_RUN  := $(call hopper_run,10)
+
+fig6: $(FIGURES)/fig6.png
+$(FIGURES)/fig6.png: scripts/fig6.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(FIG6_RUNS)) \
+                     $(call inputs_stamp,fig6,$(FIG6_RUNS))
+	$(PY) scripts/fig6.py $(FIGURES)/fig6 $(FIG6_RUNS)
+
+fig5: $(FIGURES)/fig5.png
+$(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.json \
+                     $(call inputs_stamp,fig5,$(FIG5_RUN))
+	$(PY) scripts/fig5.py $(FIGURES)/fig5 $(FIG5_RUN)
+
+figures: contact settle fig5 fig6
+
+# ---- benchmarks (always rerun, one configuration at a time) ----------------
+bench-settle: | $(VENV_OK) $(LIGGGHTS_OK)
+	$(PY) scripts/bench_settle.py $(FIGURES)/bench_settle $(RUNS)/bench/settle \
+	  side=$(SIDE) e=$(E) seed=$(SEED)
 
 # ---- tests -------------------------------------------------------------------
 test: $(VENV_OK) $(LIGGGHTS_OK)

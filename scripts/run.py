@@ -5,7 +5,8 @@
 
 ENGINE and NP default to the environment variables of the same names
 (lammps, 1). The engine runs with RUNDIR as its working directory, so its
-log and output files never collide with another run's. Two variables are
+output files never collide with another run's; its screen output goes to
+RUNDIR/screen.log (the engines' own log files would repeat it). Two variables are
 always passed to the deck: ``engine`` and ``decks`` (the absolute path of
 decks/, for its include files).
 
@@ -43,6 +44,10 @@ OPENMPI_MPIRUN = "/usr/bin/mpirun.openmpi"
 LIGGGHTS = "/usr/bin/liggghts"
 
 ERROR_LINE = re.compile(r"(ERROR|GUARD FAILED)")
+# lines worth showing as they come: the decks' tagged summaries, warnings
+TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
+THERMO_LINE = re.compile(r"^\s*\d+\s+[-+\d.eE]")
+PROGRESS_SECONDS = 5.0
 GRID_LINE = re.compile(r"(\d+) by (\d+) by (\d+) MPI processor grid")
 VERSION_LINE = re.compile(r"^(LAMMPS|LIGGGHTS) \((.*)\)\s*$")
 
@@ -81,7 +86,8 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         env["LD_LIBRARY_PATH"] = os.pathsep.join(
             p for p in (str(libdir), env.get("LD_LIBRARY_PATH", "")) if p)
         env.setdefault("OMP_NUM_THREADS", "1")
-        exe = [str(lmp), "-in", str(deck), "-log", "log.lammps", "-nocite"]
+        # no log file: the runner keeps the whole output in screen.log
+        exe = [str(lmp), "-in", str(deck), "-log", "none", "-nocite"]
         launcher = [str(mpirun), "-n", str(np_ranks)] if np_ranks > 1 else []
     else:
         for path in (LIGGGHTS, OPENMPI_MPIRUN):
@@ -91,7 +97,7 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         # LIGGGHTS writes its error and calls MPI_Abort; with a piped stdout
         # the message would die in the stdio buffer, so stdout is line-buffered.
         exe = ["stdbuf", "-oL", "-eL", LIGGGHTS, "-in", str(deck),
-               "-log", "log.liggghts"]
+               "-log", "none"]
         launcher = [OPENMPI_MPIRUN, "--allow-run-as-root", "--oversubscribe",
                     "-np", str(np_ranks)]
         # containers often forbid the cross-memory attach OpenMPI tries first
@@ -128,9 +134,11 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         requires: list[Path] = (), echo=print) -> dict:
     """Run `deck` in `rundir`; return the done.json record, or raise RunError.
 
-    `echo` receives every line the engine prints (progress); pass None for
-    silence. The engine's exit status, its error lines and the rundir are in
-    the RunError message.
+    `echo` receives the progress: the deck's tagged lines (CONTACT MODEL:,
+    ... RESULT:), warnings, errors, and the latest thermo line every
+    PROGRESS_SECONDS; pass None for silence. The whole output is in
+    RUNDIR/screen.log. The engine's exit status, its error lines and the
+    rundir are in the RunError message.
     """
     variables = dict(variables or {})
     deck = Path(deck).resolve()
@@ -140,7 +148,7 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
     rundir.mkdir(parents=True, exist_ok=True)
     (rundir / DONE).unlink(missing_ok=True)
 
-    start = time.time()
+    start = last_progress = time.time()
     grid, version, errors = None, None, []
     with open(rundir / SCREEN, "w") as screen:
         proc = subprocess.Popen(cmd, cwd=rundir, env=env, text=True,
@@ -168,7 +176,10 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
                     version = f"{match.group(1)} {match.group(2)}"
                 if ERROR_LINE.search(line) and len(errors) < 20:
                     errors.append(line.rstrip())
-                if echo:
+                if echo and (TAGGED_LINE.match(line) or ERROR_LINE.search(line)
+                             or (THERMO_LINE.match(line) and time.time()
+                                 - last_progress > PROGRESS_SECONDS)):
+                    last_progress = time.time()
                     echo(f"[{rundir.name}] {line.rstrip()}")
             status = proc.wait()
         finally:

@@ -1,0 +1,303 @@
+"""Discharge through a hole in the floor (decks/hopper.in).
+
+Exits: the deck logs every disk a few steps after it fell below the exit
+plane (exits.dump); below the floor nothing touches it, so its free fall is
+extrapolated back to the moment it crossed the hole's plane y = 0, which
+gives the exit time, position and velocity at the crossing itself.
+
+Units: lengths in L, times in tau = L sqrt(m/kT), velocities in L/tau;
+exit speeds are downward (positive) vertical velocities at y = 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .trajectory import Trajectory, TrajectoryError
+
+PARKED = 2  # the type of a disk taken out of play
+
+
+@dataclass(frozen=True)
+class Exits:
+    """One row per disk that left, in order of exit time.
+
+    id; step: the step it was logged; t, x, vx, vy: at the crossing of y = 0.
+    """
+
+    id: np.ndarray
+    step: np.ndarray
+    t: np.ndarray
+    x: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+
+    @property
+    def speed(self) -> np.ndarray:
+        """Downward exit velocity -vy [L/tau]."""
+        return -self.vy
+
+    def __len__(self) -> int:
+        return len(self.id)
+
+
+def read_exit_log(path: str | Path) -> np.ndarray:
+    """(K, 6) rows step, id, x, y, vx, vy of an exits.dump; checks that every
+    frame is whole (a killed run's log ends mid-frame)."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryError(f"{path}: missing exit log")
+    rows, lines = [], path.read_text().splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k] != "ITEM: TIMESTEP" or k + 9 > len(lines):
+            raise TrajectoryError(f"{path}: truncated or malformed exit log "
+                                  f"at line {k + 1}")
+        step = int(lines[k + 1])
+        n = int(lines[k + 3])
+        columns = lines[k + 8].split()[2:]
+        body = lines[k + 9:k + 9 + n]
+        if len(body) != n:
+            raise TrajectoryError(f"{path}: truncated exit log: frame at step "
+                                  f"{step} holds {len(body)} of {n} disks")
+        col = {name: i for i, name in enumerate(columns)}
+        for line in body:
+            v = line.split()
+            rows.append([step, int(v[col["id"]])] +
+                        [float(v[col[c]]) for c in ("x", "y", "vx", "vy")])
+        k += 9 + n
+    return np.array(rows, dtype=float).reshape(-1, 6)
+
+
+def exits_at_crossing(log: np.ndarray, dt: float, g: float) -> Exits:
+    """Extrapolate each logged free fall back to y = 0.
+
+    A disk logged at (y < 0, vy < 0) crossed y = 0 a time s earlier, with
+    y = vy s + g s^2 / 2, so s = (-vy - sqrt(vy^2 + 2 g y)) / g.
+    """
+    step, ids, x, y, vx, vy = log.T
+    if np.any(y >= 0):
+        raise TrajectoryError("an exit was logged above the hole's plane")
+    disc = vy**2 + 2.0 * g * y
+    if np.any(disc < 0) or np.any(vy >= 0):
+        raise TrajectoryError("an exit log row is not a downward free fall")
+    s = (-vy - np.sqrt(disc)) / g if g > 0 else -y / -vy
+    order = np.argsort(step * dt - s, kind="stable")
+    return Exits(ids[order].astype(int), step[order].astype(int),
+                 (step * dt - s)[order], (x - vx * s)[order], vx[order],
+                 (vy + g * s)[order])
+
+
+def check_conservation(traj: Trajectory, exits: Exits) -> np.ndarray:
+    """Disks in play + disks exited = N in every frame, and the parked disks
+    are exactly those logged by then, each once. Returns (F,) disks out."""
+    if len(np.unique(exits.id)) != len(exits):
+        raise AssertionError("a disk was logged as leaving more than once")
+    out = np.empty(traj.n_frames, dtype=int)
+    for k in range(traj.n_frames):
+        parked = set(traj.ids[traj.types[k] == PARKED])
+        logged = set(exits.id[exits.step <= traj.steps[k]])
+        if parked != logged:
+            raise AssertionError(
+                f"frame at step {traj.steps[k]}: {len(parked)} disks parked, "
+                f"{len(logged)} logged as leaving")
+        out[k] = len(parked)
+    in_play = (traj.types == 1).sum(axis=1)
+    if np.any(in_play + out != traj.n_atoms):
+        raise AssertionError("disks in play + disks out != N")
+    return out
+
+
+def running_mean(v: np.ndarray, window: int) -> np.ndarray:
+    """Mean of the last `window` exits at each exit (fewer at the start)."""
+    c = np.concatenate([[0.0], np.cumsum(v)])
+    k = np.arange(1, len(v) + 1)
+    lo = np.maximum(k - window, 0)
+    return (c[k] - c[lo]) / (k - lo)
+
+
+def discharge_rate(t_exit: np.ndarray, t_edges: np.ndarray) -> np.ndarray:
+    """Disks out per unit time in each interval of t_edges [1/tau]."""
+    counts, _ = np.histogram(t_exit, bins=t_edges)
+    return counts / np.diff(t_edges)
+
+
+@dataclass(frozen=True)
+class Stages:
+    """Times [tau] that split the discharge: the first (free-fall wedge)
+    stage is [0, t1), the steady one [t1, t2), the final one [t2, end]."""
+
+    t1: float
+    t2: float
+    plateau_speed: float
+    plateau_rate: float
+
+
+def find_stages(exits: Exits, window: int = 25, rate_bin: float = 0.05,
+                rise: float = 0.9, fall: float = 0.5) -> Stages:
+    """Stages from the exit speed and the rate.
+
+    The plateau speed is the median exit speed of the middle half of the
+    exits; stage 1 ends when the running mean (over `window` exits) first
+    reaches `rise` times it. The plateau rate is the median rate (bins of
+    `rate_bin`) from t1 to the time of the median exit; stage 3 begins at the
+    first bin after that in which the rate falls below `fall` times it.
+    """
+    n = len(exits)
+    if n < 4 * window:
+        raise ValueError(f"{n} exits are too few to find stages "
+                         f"(need {4 * window})")
+    v = exits.speed
+    plateau_v = float(np.median(v[n // 4: 3 * n // 4]))
+    mean = running_mean(v, window)
+    t1 = float(exits.t[np.argmax(mean >= rise * plateau_v)])
+    edges = np.arange(0.0, exits.t[-1] + rate_bin, rate_bin)
+    rate = discharge_rate(exits.t, edges)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    t_mid = float(np.median(exits.t))
+    steady = (centres >= t1) & (centres <= t_mid)
+    plateau_r = float(np.median(rate[steady])) if steady.any() else float(rate.max())
+    late = np.flatnonzero((centres > t_mid) & (rate < fall * plateau_r))
+    t2 = float(edges[late[0]]) if late.size else float(exits.t[-1])
+    return Stages(t1, t2, plateau_v, plateau_r)
+
+
+def stage_statistics(exits: Exits, stages: Stages) -> list[dict]:
+    """Mean, spread and count of the exit speed in each stage."""
+    bounds = [(0.0, stages.t1), (stages.t1, stages.t2),
+              (stages.t2, np.inf)]
+    out = []
+    for name, (lo, hi) in zip(("wedge", "steady", "final"), bounds):
+        sel = (exits.t >= lo) & (exits.t < hi)
+        v = exits.speed[sel]
+        out.append({"stage": name, "t_start": lo, "t_end": min(hi, float(exits.t[-1])),
+                    "n": int(sel.sum()),
+                    "v_mean": float(v.mean()) if v.size else float("nan"),
+                    "v_std": float(v.std()) if v.size else float("nan"),
+                    "v_sem": float(v.std() / np.sqrt(v.size)) if v.size > 1
+                    else float("nan")})
+    return out
+
+
+def fill_height(pos: np.ndarray, in_play: np.ndarray, D: float, width: float,
+                bin_width: float = 2.0) -> float:
+    """Mean height of the bed's free surface [L]: over columns of
+    bin_width*D, the top of the highest disk that touches another (flying
+    disks ignored); columns without a resting disk count as 0."""
+    p = pos[in_play]
+    if len(p) < 2:
+        return 0.0
+    pairs = cKDTree(p).query_pairs(1.05 * D, output_type="ndarray")
+    resting = np.zeros(len(p), dtype=bool)
+    resting[pairs.ravel()] = True
+    edges = np.arange(0.0, width + 1e-12, bin_width * D)
+    col = np.clip(np.digitize(p[resting, 0], edges) - 1, 0, len(edges) - 2)
+    tops = np.zeros(len(edges) - 1)
+    np.maximum.at(tops, col, p[resting, 1] + 0.5 * D)
+    return float(tops.mean())
+
+
+def region_above_hole(pos: np.ndarray, vel: np.ndarray, in_play: np.ndarray,
+                      centre: float, width: float, height: float) -> dict:
+    """Number density [1/L^2], granular temperature T = m <|v - <v>|^2> / 2
+    (m = 1, 2D) and count of the disks in the box |x - centre| < width/2,
+    0 < y < height."""
+    sel = in_play & (np.abs(pos[:, 0] - centre) < 0.5 * width) \
+        & (pos[:, 1] > 0) & (pos[:, 1] < height)
+    n = int(sel.sum())
+    if n < 2:
+        return {"n": n, "density": n / (width * height), "T": float("nan")}
+    dv = vel[sel] - vel[sel].mean(axis=0)
+    return {"n": n, "density": n / (width * height),
+            "T": float(0.5 * (dv**2).sum(axis=1).mean())}
+
+
+def depth_slope(v: np.ndarray, h: np.ndarray) -> tuple[float, float]:
+    """Least-squares slope of v against sqrt(h), and its standard error."""
+    x = np.sqrt(h)
+    if len(v) < 3 or np.ptp(x) == 0:
+        return float("nan"), float("nan")
+    A = np.column_stack([x, np.ones_like(x)])
+    coef, res, *_ = np.linalg.lstsq(A, v, rcond=None)
+    dof = len(v) - 2
+    sigma2 = float(res[0]) / dof if res.size else 0.0
+    cov = sigma2 * np.linalg.inv(A.T @ A)
+    return float(coef[0]), float(np.sqrt(cov[0, 0]))
+
+
+@dataclass(frozen=True)
+class HopperRun:
+    """A finished hopper run: its record, model and scene parameters, the
+    trajectory, the exits, the frame times [tau] and disks out per frame."""
+
+    record: dict
+    model: dict
+    scene: dict
+    result: dict
+    traj: Trajectory
+    exits: Exits
+    t: np.ndarray
+    out: np.ndarray
+
+    @property
+    def a(self) -> float:
+        return self.scene["a"]
+
+    def fill_heights(self) -> np.ndarray:
+        """(F,) mean free-surface height of every frame [L]."""
+        return np.array([fill_height(p, ty == 1, self.model["D"], self.scene["L"])
+                         for p, ty in zip(self.traj.pos, self.traj.types)])
+
+    def above_hole(self, height_in_D: float = 5.0) -> list[dict]:
+        """region_above_hole of every frame: the hole's width, 5 D high."""
+        D, L = self.model["D"], self.scene["L"]
+        return [region_above_hole(p, v, ty == 1, 0.5 * L, self.a * D, height_in_D * D)
+                for p, v, ty in zip(self.traj.pos, self.traj.vel, self.traj.types)]
+
+
+def load(rundir: str | Path) -> HopperRun:
+    """Read a finished hopper run and check that no disk was lost or logged
+    twice (raises AssertionError otherwise)."""
+    from . import contact
+    from .trajectory import load_run, read_printed
+
+    record, traj = load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    scene = read_printed(rundir, "HOPPER PARAMETERS")
+    result = read_printed(rundir, "HOPPER RESULT")
+    exits = exits_at_crossing(read_exit_log(Path(rundir) / "exits.dump"),
+                              model["dt"], model["g"])
+    out = check_conservation(traj, exits)
+    if int(result["n_out"]) != len(exits):
+        raise AssertionError(f"{rundir}: the deck counted {result['n_out']} "
+                             f"disks out, the exit log holds {len(exits)}")
+    t = (traj.steps - traj.steps[0]) * model["dt"]
+    return HopperRun(record, model, scene, result, traj, exits, t, out)
+
+
+def steady_summary(run: HopperRun, window: int = 25) -> dict:
+    """The paper's fig 6 numbers for one run: steady-stage mean exit speed,
+    its standard error, v / sqrt(g a), rate, and the slope of v against
+    sqrt(fill height) in the steady stage (with Torricelli's sqrt(2 g))."""
+    g, D = run.model["g"], run.model["D"]
+    stages = find_stages(run.exits, window=window)
+    stats = stage_statistics(run.exits, stages)
+    steady = stats[1]
+    h = np.interp(run.exits.t, run.t, run.fill_heights())
+    sel = (run.exits.t >= stages.t1) & (run.exits.t < stages.t2)
+    slope, slope_err = depth_slope(run.exits.speed[sel], h[sel])
+    duration = stages.t2 - stages.t1
+    return {
+        "a_over_D": run.a,
+        "v_mean": steady["v_mean"], "v_std": steady["v_std"], "v_sem": steady["v_sem"],
+        "v_over_sqrt_ga": steady["v_mean"] / np.sqrt(g * run.a * D),
+        "depth_slope": slope, "depth_slope_err": slope_err,
+        "torricelli_slope": float(np.sqrt(2 * g)),
+        "rate": steady["n"] / duration if duration > 0 else float("nan"),
+        "steady_fraction": steady["n"] / run.traj.n_atoms,
+        "stages": stats, "t1": stages.t1, "t2": stages.t2,
+        "n_out": len(run.exits), "N": run.traj.n_atoms,
+    }
