@@ -230,9 +230,11 @@ def depth_slope(v: np.ndarray, h: np.ndarray) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class HopperRun:
-    """A finished hopper run: its record, model and scene parameters, the
-    trajectory, the exits, the frame times [tau] and disks out per frame."""
+    """A finished hopper run: its directory, record, model and scene
+    parameters, the trajectory, the exits, the frame times [tau] and disks
+    out per frame."""
 
+    path: Path
     record: dict
     model: dict
     scene: dict
@@ -275,7 +277,7 @@ def load(rundir: str | Path) -> HopperRun:
         raise AssertionError(f"{rundir}: the deck counted {result['n_out']} "
                              f"disks out, the exit log holds {len(exits)}")
     t = (traj.steps - traj.steps[0]) * model["dt"]
-    return HopperRun(record, model, scene, result, traj, exits, t, out)
+    return HopperRun(Path(rundir), record, model, scene, result, traj, exits, t, out)
 
 
 def steady_summary(run: HopperRun, window: int = 25) -> dict:

@@ -24,3 +24,38 @@ def run_deck(tmp_path):
                    {k: str(v) for k, v in variables.items()}, echo=None)
         return rundir
     return _run
+
+
+@pytest.fixture(scope="session")
+def shared_run(tmp_path_factory):
+    """shared_run(deck, engine, np=1, **variables) -> run directory, run once
+    per session for each distinct set of arguments (settled beds feed the
+    settling tests and every hopper test)."""
+    root = tmp_path_factory.mktemp("shared")
+    done = {}
+
+    def _run(deck, engine, np=1, requires=(), **variables):
+        key = (deck, engine, np, tuple(sorted(variables.items())))
+        if key not in done:
+            name = "-".join([Path(deck).stem, engine, f"np{np}"] +
+                            [f"{k}{v}" for k, v in sorted(variables.items())
+                             if k != "bed"] + [str(len(done))])
+            rundir = root / name
+            runner.run(REPO / "decks" / deck, rundir, engine, np,
+                       {k: str(v) for k, v in variables.items()},
+                       requires=requires, echo=None)
+            done[key] = rundir
+        return done[key]
+    return _run
+
+
+SEEDS = (15485863, 32452843)  # primes > 10000, as LIGGGHTS needs
+
+
+@pytest.fixture(scope="session")
+def settled_bed(shared_run):
+    """settled_bed(engine, seed=SEEDS[0], np=1, **variables) -> run directory
+    of decks/settle.in at the paper's parameters."""
+    def _bed(engine, seed=SEEDS[0], np=1, **variables):
+        return shared_run("settle.in", engine, np, seed=seed, **variables)
+    return _bed

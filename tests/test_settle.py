@@ -18,16 +18,12 @@ import numpy as np
 import pytest
 
 from analysis import contact, settling, structure, trajectory
-from conftest import REPO, runner
+from conftest import REPO
 
 TOLERANCE = 0.01  # the contact model's default overlap_tol, in D
 
 
-def settle(tmp, engine, np_ranks=1, **variables):
-    name = f"{engine}-np{np_ranks}-" + "-".join(f"{k}{v}" for k, v in variables.items())
-    rundir = tmp / name
-    runner.run(REPO / "decks" / "settle.in", rundir, engine, np_ranks,
-               {k: str(v) for k, v in variables.items()}, echo=None)
+def summarize(rundir):
     record, traj = trajectory.load_run(rundir)
     model = contact.read_contact_model(rundir)
     scene = trajectory.read_printed(rundir, "SETTLE PARAMETERS")
@@ -43,14 +39,13 @@ def settle(tmp, engine, np_ranks=1, **variables):
 
 
 @pytest.fixture(scope="module")
-def beds(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("settle")
-    out = {"lammps": settle(tmp, "lammps")}
-    out["lammps-np2"] = settle(tmp, "lammps", 2)
-    out["liggghts"] = settle(tmp, "liggghts")
+def beds(settled_bed):
+    out = {"lammps": summarize(settled_bed("lammps"))}
+    out["lammps-np2"] = summarize(settled_bed("lammps", np=2))
+    out["liggghts"] = summarize(settled_bed("liggghts"))
     # the elastic contrast runs exactly as long as the inelastic bed took
-    out["elastic"] = settle(tmp, "lammps", e=1.0,
-                            t_max=out["lammps"]["result"]["t"])
+    out["elastic"] = summarize(settled_bed("lammps", e=1.0,
+                                           t_max=out["lammps"]["result"]["t"]))
     return out
 
 
@@ -113,11 +108,12 @@ def test_statistics_agree(beds, other):
     assert abs(a["top_height_over_L"] - b["top_height_over_L"]) < 0.02
 
 
-def test_notebook_runs(tmp_path):
+def test_notebook_runs(settled_bed):
     """notebooks/settle.py on a small bed (144 disks in a 0.4 L box)."""
     small = {"side": 12, "L": 0.4}
-    settled = settle(tmp_path, "lammps", **small)
-    elastic = settle(tmp_path, "lammps", e=1.0, t_max=settled["result"]["t"], **small)
+    settled = summarize(settled_bed("lammps", **small))
+    elastic = summarize(settled_bed("lammps", e=1.0, t_max=settled["result"]["t"],
+                                    **small))
     env = dict(os.environ, SETTLED_RUN=str(settled["dir"]),
                ELASTIC_RUN=str(elastic["dir"]), MPLBACKEND="Agg")
     result = subprocess.run([sys.executable, str(REPO / "notebooks" / "settle.py")],

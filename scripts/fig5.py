@@ -1,0 +1,105 @@
+"""Figure `fig5` (paper fig 5): flow patterns of the discharge through a hole.
+
+    python scripts/fig5.py FIGURES/fig5 HOPPER_RUN
+
+Disks are coloured by the horizontal band (3 lattice rows) they started in,
+like dyed layers in an experiment, so the free-falling wedge above the hole,
+the radial flow towards it and the slower regions at the sides show as the
+bands bend. Two snapshots (about 15% and 45% of the disks out), and the
+speed of every disk at the first. Also writes FIGURES/fig5.gif, an
+animation of the same frames.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.collections import EllipseCollection
+from matplotlib.colors import ListedColormap
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import hopper, structure  # noqa: E402
+from scripts import figio  # noqa: E402
+
+BAND_ROWS = 3
+FRACTIONS_OUT = (0.15, 0.45)
+BANDS = ListedColormap(["#1f4e9c", "#f2c12e"])
+
+
+def disks(ax, pos, D, values, cmap, clim):
+    coll = EllipseCollection(np.full(len(pos), D), np.full(len(pos), D),
+                             np.zeros(len(pos)), offsets=pos, units="x",
+                             offset_transform=ax.transData, cmap=cmap,
+                             edgecolors="none")
+    coll.set_array(values)
+    coll.set_clim(*clim)
+    ax.add_collection(coll)
+    return coll
+
+
+def frame_axes(ax, run, title):
+    L, lo, hi = run.scene["L"], run.scene["hole_lo"], run.scene["hole_hi"]
+    ax.plot([lo, 0, 0, L, L, hi], [0, 0, L, L, 0, 0], color="k", lw=1.5)
+    ax.set_xlim(-0.02, L + 0.02)
+    ax.set_ylim(-0.05, 0.85 * L)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+
+
+def main(stem: str, rundir: str) -> None:
+    run = hopper.load(rundir)
+    D, N = run.model["D"], run.traj.n_atoms
+    band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
+    frames = [int(np.argmax(run.out >= f * N)) for f in FRACTIONS_OUT]
+
+    fig, axes = plt.subplots(1, 3, figsize=(14, 5.2), layout="constrained")
+    for ax, k, letter in zip(axes[:2], frames, "ab"):
+        play = run.traj.types[k] == 1
+        disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
+        frame_axes(ax, run, f"({letter}) t = {run.t[k]:.2f}: {run.out[k]} of {N} "
+                            f"out ({100 * run.out[k] / N:.0f}%)")
+    k = frames[0]
+    play = run.traj.types[k] == 1
+    speed = np.hypot(*run.traj.vel[k][play].T)
+    coll = disks(axes[2], run.traj.pos[k][play], D, speed, "magma",
+                 (0, np.percentile(speed, 98)))
+    fig.colorbar(coll, ax=axes[2], label="speed |v|", shrink=0.7)
+    frame_axes(axes[2], run, f"(c) speed at t = {run.t[k]:.2f}: the active region")
+    fig.suptitle(f"Discharge through a {run.a:g} D hole, frictionless disks, "
+                 f"e = {run.model['e']:g}, g = {run.model['g']:g}; "
+                 f"{run.record['engine']}", fontsize=11)
+    figio.save(fig, stem, {
+        "a_over_D": run.a, "times": [run.t[k] for k in frames],
+        "disks_out": [run.out[k] for k in frames], "N": N,
+        "band_rows": BAND_ROWS, "engine": run.record["engine"],
+        "engine_version": run.record["engine_version"], "parameters": run.model,
+        "animation": f"{Path(stem).name}.gif",
+    })
+    plt.close(fig)
+    animate(run, band, Path(stem).with_suffix(".gif"))
+
+
+def animate(run, band, path: Path, max_frames: int = 80) -> None:
+    last = int(np.argmax(run.out >= 0.95 * run.traj.n_atoms)) or run.traj.n_frames - 1
+    ks = np.unique(np.linspace(0, last, min(max_frames, last + 1)).astype(int))
+    fig, ax = plt.subplots(figsize=(4.5, 4.2), layout="constrained")
+    D = run.model["D"]
+
+    def draw(k):
+        ax.clear()
+        play = run.traj.types[k] == 1
+        disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
+        frame_axes(ax, run, f"t = {run.t[k]:.2f}, {run.out[k]} out")
+
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.gif")
+    FuncAnimation(fig, draw, frames=ks).save(tmp, writer=PillowWriter(fps=10), dpi=70)
+    os.replace(tmp, path)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

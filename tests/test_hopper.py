@@ -1,0 +1,125 @@
+"""The hopper: the floor's hole, exits, conservation, and the paper's fig 6
+observables on both engines.
+
+Measured, frictionless disks, e = 0.95, g = 40, the paper's 900-disk bed:
+in the steady stage the exit velocity falls with the fill height at about
+0.3-0.4 of Torricelli's rate (slope of v against sqrt(h) 2.6-3.5 against
+sqrt(2 g) = 8.9): much weaker than a fluid, not zero as the paper says for
+its hard disks. The tests bound the slope at half of Torricelli's.
+"""
+import numpy as np
+import pytest
+
+from analysis import collision, hopper, trajectory
+from conftest import ENGINES, SEEDS, runner
+
+T_MAX = 0.8  # long enough for the steady stage of a 10 D hole (t ~ 0.1-0.9)
+
+
+@pytest.fixture(scope="module")
+def discharge(shared_run, settled_bed):
+    """discharge(engine, a, seed, np) -> HopperRun, each run once."""
+    cache = {}
+
+    def _run(engine, a=10, seed=SEEDS[0], np=1, t_max=T_MAX):
+        key = (engine, a, seed, np, t_max)
+        if key not in cache:
+            bed = settled_bed(engine, seed=seed)
+            rundir = shared_run("hopper.in", engine, np, requires=[bed],
+                                bed=bed / "bed.data", a=a, t_max=t_max)
+            cache[key] = hopper.load(rundir)
+        return cache[key]
+    return _run
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_floor_with_hole(run_deck, engine):
+    """Beside the hole a disk bounces with e; over the middle it falls
+    through untouched; at the edge it rebounds from the corner, along the
+    normal from the corner to its centre."""
+    rundir = run_deck("floor_probe.in", engine, a=10, v=3.0, offset=0.3)
+    record, traj = trajectory.load_run(rundir)
+    model = trajectory.read_printed(rundir, "CONTACT MODEL")
+    v0, v1 = traj.vel[0], traj.vel[-1]
+    # 1: a floor collision; single-collision phase error < 0.5% (test_contact)
+    assert v1[0, 1] / -v0[0, 1] == pytest.approx(model["e"], rel=5e-3)
+    assert v1[0, 0] == pytest.approx(0.0, abs=1e-9)
+    # 2: through the hole, below the exit plane, unchanged
+    assert np.allclose(v1[1], v0[1])
+    assert traj.pos[-1, 1, 1] < -0.5 * model["D"]
+    # 3: the corner: normal at asin(offset) from the vertical
+    n = np.array([0.3, np.sqrt(1 - 0.3**2)])
+    expected = v0[2] - (1 + model["e"]) * (v0[2] @ n) * n
+    assert v1[2, 1] > 0 and v1[2, 0] > 0  # up, and away from the edge
+    assert np.allclose(v1[2], expected, atol=0.03 * np.linalg.norm(v0[2]))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_exit_velocity_independent_of_depth(discharge, engine):
+    row = hopper.steady_summary(discharge(engine))
+    assert row["steady_fraction"] > 0.4  # the steady stage carries the flow
+    assert abs(row["depth_slope"]) < 0.5 * row["torricelli_slope"], row
+
+
+def test_exit_velocity_grows_with_the_hole(discharge):
+    rows = [hopper.steady_summary(discharge("lammps", a=a)) for a in (7, 10, 12)]
+    v = [r["v_mean"] for r in rows]
+    sem = [r["v_sem"] for r in rows]
+    assert v[0] + 2 * sem[0] < v[1] and v[1] < v[2] + 2 * sem[2], v
+    # sqrt(g a) scaling: the paper's own numbers give 1.04-1.10 with g = 40
+    for r in rows:
+        assert 0.8 < r["v_over_sqrt_ga"] < 1.6, r
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_conservation(discharge, engine):
+    """hopper.load checks every frame: in play + out = N, the parked disks
+    are exactly the logged ones, none twice; here also that disks left."""
+    run = discharge(engine)
+    assert run.out[-1] == len(run.exits) > 200
+    assert np.all(np.diff(run.out) >= 0)
+    assert np.all(run.exits.t > 0) and np.all(np.diff(run.exits.t) >= 0)
+    # every exit crossed the hole itself
+    assert np.all((run.exits.x > run.scene["hole_lo"]) &
+                  (run.exits.x < run.scene["hole_hi"]))
+
+
+def test_two_ranks(discharge):
+    """Under MPI each exit is logged once (load checks it) and the
+    statistics are those of one rank."""
+    one = hopper.steady_summary(discharge("lammps"))
+    two = hopper.steady_summary(discharge("lammps", np=2))
+    assert two["v_mean"] == pytest.approx(one["v_mean"], rel=0.1)
+    assert two["rate"] == pytest.approx(one["rate"], rel=0.15)
+
+
+def test_engines_agree(discharge):
+    """Mean exit velocity within 10% and rate within 15% at a = 10 D,
+    averaged over two settled beds per engine (two seeds)."""
+    summary = {e: [hopper.steady_summary(discharge(e, seed=s)) for s in SEEDS]
+               for e in ENGINES}
+    v = {e: np.mean([r["v_mean"] for r in rows]) for e, rows in summary.items()}
+    rate = {e: np.mean([r["rate"] for r in rows]) for e, rows in summary.items()}
+    assert v["liggghts"] == pytest.approx(v["lammps"], rel=0.10), summary
+    assert rate["liggghts"] == pytest.approx(rate["lammps"], rel=0.15), summary
+
+
+def test_bad_hole_is_refused(run_deck, settled_bed):
+    bed = settled_bed("lammps")
+    for a, message in ((40, "not narrower than the box"), (0, "must be > 0")):
+        with pytest.raises(runner.RunError, match=message):
+            run_deck("hopper.in", "lammps", name=f"bad{a}", bed=bed / "bed.data", a=a)
+
+
+def test_missing_or_truncated_outputs(discharge, tmp_path):
+    src = discharge("lammps").path  # a finished run, to damage a copy of
+    for name in ("done.json", "screen.log", "traj.dump"):
+        (tmp_path / name).write_bytes((src / name).read_bytes())
+    with pytest.raises(trajectory.TrajectoryError, match="exits.dump: missing exit log"):
+        hopper.load(tmp_path)
+    lines = (src / "exits.dump").read_text().splitlines(True)
+    cut = next(k for k in range(len(lines) - 1, 0, -1)
+               if lines[k - 1].startswith("ITEM: ATOMS") and lines[k][0].isdigit())
+    (tmp_path / "exits.dump").write_text("".join(lines[:cut]))
+    with pytest.raises(trajectory.TrajectoryError, match="exits.dump: truncated"):
+        hopper.load(tmp_path)
