@@ -30,7 +30,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact settle fig5 fig6 bench-settle clean-runs
+.PHONY: help figures test venv liggghts contact settle fig1 fig5 fig6 bench-settle clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -39,6 +39,7 @@ help:
 	@echo "  make test        the test suite, on both engines"
 	@echo "  make contact     figures/contact: restitution, contact time and overlap vs dt/tc"
 	@echo "  make settle      figures/settle: the lattice settles into a triangular packing"
+	@echo "  make fig1        paper fig 1: a Lennard-Jones liquid drains like Torricelli, grains do not"
 	@echo "  make fig5        paper fig 5: flow patterns through a 10 D hole (+ fig5.gif)"
 	@echo "  make fig6        paper fig 6: exit velocity against time, HOLES (in D)"
 	@echo "  make bench-settle  benchmark: settling on both engines, 1 and 2 ranks"
@@ -139,12 +140,24 @@ $(FIGURES)/fig6.png: scripts/fig6.py $(wildcard analysis/*.py) $(addsuffix /done
                      $(call inputs_stamp,fig6,$(FIG6_RUNS))
 	$(PY) scripts/fig6.py $(FIGURES)/fig6 $(FIG6_RUNS)
 
+# the fluid contrast: a Lennard-Jones liquid, LAMMPS only
+FLUID_RUN := $(RUNS)/fluid/lammps_a10_seed$(SEED)
+$(RUNS)/fluid/%/done.json: decks/fluid_hopper.in decks/common/hole_geometry.in \
+                           decks/common/discharge.in | $(VENV_OK)
+	$(RUN) $< $(@D) --engine lammps --np $(NP) \
+	  -v a $(patsubst a%,%,$(call field,2,$*)) -v seed $(patsubst seed%,%,$(call field,3,$*))
+
+fig1: $(FIGURES)/fig1.png
+$(FIGURES)/fig1.png: scripts/fig1.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.json \
+                     $(FLUID_RUN)/done.json $(call inputs_stamp,fig1,$(FIG5_RUN) $(FLUID_RUN))
+	$(PY) scripts/fig1.py $(FIGURES)/fig1 $(FIG5_RUN) $(FLUID_RUN)
+
 fig5: $(FIGURES)/fig5.png
 $(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.json \
                      $(call inputs_stamp,fig5,$(FIG5_RUN))
 	$(PY) scripts/fig5.py $(FIGURES)/fig5 $(FIG5_RUN)
 
-figures: contact settle fig5 fig6
+figures: contact settle fig1 fig5 fig6
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench-settle: | $(VENV_OK) $(LIGGGHTS_OK)

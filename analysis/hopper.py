@@ -72,19 +72,25 @@ def read_exit_log(path: str | Path) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(-1, 6)
 
 
-def exits_at_crossing(log: np.ndarray, dt: float, g: float) -> Exits:
+def exits_at_crossing(log: np.ndarray, dt: float, g: float,
+                      free_fall: bool = True) -> Exits:
     """Extrapolate each logged free fall back to y = 0.
 
     A disk logged at (y < 0, vy < 0) crossed y = 0 a time s earlier, with
     y = vy s + g s^2 / 2, so s = (-vy - sqrt(vy^2 + 2 g y)) / g.
+    With free_fall False (a cohesive liquid's jet is still bound to the
+    liquid above), the exits are taken as logged.
     """
     step, ids, x, y, vx, vy = log.T
     if np.any(y >= 0):
         raise TrajectoryError("an exit was logged above the hole's plane")
-    disc = vy**2 + 2.0 * g * y
-    if np.any(disc < 0) or np.any(vy >= 0):
-        raise TrajectoryError("an exit log row is not a downward free fall")
-    s = (-vy - np.sqrt(disc)) / g if g > 0 else -y / -vy
+    if free_fall:
+        disc = vy**2 + 2.0 * g * y
+        if np.any(disc < 0) or np.any(vy >= 0):
+            raise TrajectoryError("an exit log row is not a downward free fall")
+        s = (-vy - np.sqrt(disc)) / g if g > 0 else -y / -vy
+    else:
+        s = np.zeros_like(y)
     order = np.argsort(step * dt - s, kind="stable")
     return Exits(ids[order].astype(int), step[order].astype(int),
                  (step * dt - s)[order], (x - vx * s)[order], vx[order],
@@ -99,7 +105,8 @@ def check_conservation(traj: Trajectory, exits: Exits) -> np.ndarray:
     out = np.empty(traj.n_frames, dtype=int)
     for k in range(traj.n_frames):
         parked = set(traj.ids[traj.types[k] == PARKED])
-        logged = set(exits.id[exits.step <= traj.steps[k]])
+        # a frame written at a logging step precedes that step's parking
+        logged = set(exits.id[exits.step < traj.steps[k]])
         if parked != logged:
             raise AssertionError(
                 f"frame at step {traj.steps[k]}: {len(parked)} disks parked, "
@@ -183,14 +190,15 @@ def stage_statistics(exits: Exits, stages: Stages) -> list[dict]:
 
 
 def fill_height(pos: np.ndarray, in_play: np.ndarray, D: float, width: float,
-                bin_width: float = 2.0) -> float:
+                bin_width: float = 2.0, touch: float | None = None) -> float:
     """Mean height of the bed's free surface [L]: over columns of
-    bin_width*D, the top of the highest disk that touches another (flying
-    disks ignored); columns without a resting disk count as 0."""
+    bin_width*D, the top of the highest disk that has a neighbour within
+    `touch` (default 1.05 D: touching; flying disks are ignored); columns
+    without such a disk count as 0."""
     p = pos[in_play]
     if len(p) < 2:
         return 0.0
-    pairs = cKDTree(p).query_pairs(1.05 * D, output_type="ndarray")
+    pairs = cKDTree(p).query_pairs(touch or 1.05 * D, output_type="ndarray")
     resting = np.zeros(len(p), dtype=bool)
     resting[pairs.ravel()] = True
     edges = np.arange(0.0, width + 1e-12, bin_width * D)
@@ -250,7 +258,9 @@ class HopperRun:
 
     def fill_heights(self) -> np.ndarray:
         """(F,) mean free-surface height of every frame [L]."""
-        return np.array([fill_height(p, ty == 1, self.model["D"], self.scene["L"])
+        touch = self.model.get("touch")
+        return np.array([fill_height(p, ty == 1, self.model["D"], self.scene["L"],
+                                     touch=touch)
                          for p, ty in zip(self.traj.pos, self.traj.types)])
 
     def above_hole(self, height_in_D: float = 5.0) -> list[dict]:
@@ -267,11 +277,15 @@ def load(rundir: str | Path) -> HopperRun:
     from .trajectory import load_run, read_printed
 
     record, traj = load_run(rundir)
-    model = contact.read_contact_model(rundir)
+    try:
+        model = contact.read_contact_model(rundir)
+    except TrajectoryError:  # decks/fluid_hopper.in: a Lennard-Jones liquid
+        model = read_printed(rundir, "FLUID MODEL")
     scene = read_printed(rundir, "HOPPER PARAMETERS")
     result = read_printed(rundir, "HOPPER RESULT")
     exits = exits_at_crossing(read_exit_log(Path(rundir) / "exits.dump"),
-                              model["dt"], model["g"])
+                              model["dt"], model["g"],
+                              free_fall=bool(model.get("free_fall", 1)))
     out = check_conservation(traj, exits)
     if int(result["n_out"]) != len(exits):
         raise AssertionError(f"{rundir}: the deck counted {result['n_out']} "

@@ -59,3 +59,15 @@ def settled_bed(shared_run):
     def _bed(engine, seed=SEEDS[0], np=1, **variables):
         return shared_run("settle.in", engine, np, seed=seed, **variables)
     return _bed
+
+
+def run_notebook(name: str, **env) -> str:
+    """Execute notebooks/NAME (jupytext percent format: plain Python) with
+    the environment variables given; return its output, fail on error."""
+    import os
+    import subprocess
+    result = subprocess.run([sys.executable, str(REPO / "notebooks" / name)],
+                            cwd=REPO, env=dict(os.environ, MPLBACKEND="Agg", **env),
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    return result.stdout

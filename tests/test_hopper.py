@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from analysis import collision, hopper, trajectory
-from conftest import ENGINES, SEEDS, runner
+from conftest import ENGINES, SEEDS, run_notebook, runner
 
 T_MAX = 0.8  # long enough for the steady stage of a 10 D hole (t ~ 0.1-0.9)
 
@@ -123,3 +123,8 @@ def test_missing_or_truncated_outputs(discharge, tmp_path):
     (tmp_path / "exits.dump").write_text("".join(lines[:cut]))
     with pytest.raises(trajectory.TrajectoryError, match="exits.dump: truncated"):
         hopper.load(tmp_path)
+
+
+def test_notebook_runs(discharge):
+    out = run_notebook("hopper.py", HOPPER_RUN=str(discharge("lammps").path))
+    assert "steady stage: v =" in out

@@ -10,15 +10,11 @@ on average. Single layers are not compared: a grain boundary moves a few
 disks from one band to the next. (Measured: 0.007 between the engines,
 0.014 between 1 and 2 ranks; the elastic bed differs by 0.18.)
 """
-import os
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 from analysis import contact, settling, structure, trajectory
-from conftest import REPO
+from conftest import run_notebook
 
 TOLERANCE = 0.01  # the contact model's default overlap_tol, in D
 
@@ -114,10 +110,6 @@ def test_notebook_runs(settled_bed):
     settled = summarize(settled_bed("lammps", **small))
     elastic = summarize(settled_bed("lammps", e=1.0, t_max=settled["result"]["t"],
                                     **small))
-    env = dict(os.environ, SETTLED_RUN=str(settled["dir"]),
-               ELASTIC_RUN=str(elastic["dir"]), MPLBACKEND="Agg")
-    result = subprocess.run([sys.executable, str(REPO / "notebooks" / "settle.py")],
-                            cwd=REPO, env=env, capture_output=True, text=True,
-                            timeout=300)
-    assert result.returncode == 0, result.stderr
-    assert "ordered layers: elastic" in result.stdout
+    out = run_notebook("settle.py", SETTLED_RUN=str(settled["dir"]),
+                       ELASTIC_RUN=str(elastic["dir"]))
+    assert "ordered layers: elastic" in out

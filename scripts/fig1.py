@@ -1,0 +1,95 @@
+"""Figure `fig1` (paper fig 1): a fluid drains like Torricelli, grains do not.
+
+    python scripts/fig1.py FIGURES/fig1 GRANULAR_RUN FLUID_RUN
+
+GRANULAR_RUN is a decks/hopper.in run, FLUID_RUN a decks/fluid_hopper.in run
+(a Lennard-Jones liquid in a box of the same shape). Panels: (a) exit
+velocity against time, each in units of Torricelli's sqrt(2 g h0) at the
+initial fill height h0 and of the time that takes to empty half the box;
+(b) exit velocity against fill height, both normalised, on log axes, with
+Torricelli's v ~ h^(1/2) and the paper's depth-independent v ~ h^0; the
+fitted exponent of each.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import hopper  # noqa: E402
+from scripts import figio  # noqa: E402
+
+N_BINS = 8
+
+
+def depth_curve(run: hopper.HopperRun) -> dict:
+    """Steady-stage exit velocity binned by fill height, normalised."""
+    summary = hopper.steady_summary(run)
+    heights = run.fill_heights()
+    h0 = heights[0]
+    v0 = np.sqrt(2 * run.model["g"] * h0)
+    h = np.interp(run.exits.t, run.t, heights)
+    sel = (run.exits.t >= summary["t1"]) & (run.exits.t < summary["t2"]) & (h > 0)
+    bins = [b for b in np.array_split(np.argsort(h[sel]), N_BINS) if len(b)]
+    hb = np.array([h[sel][b].mean() for b in bins]) / h0
+    vb = np.array([run.exits.speed[sel][b].mean() for b in bins]) / v0
+    eb = np.array([run.exits.speed[sel][b].std() / np.sqrt(len(b)) for b in bins]) / v0
+    exponent, cov = np.polyfit(np.log(hb), np.log(vb), 1, cov=True)
+    t_half = float(np.median(run.exits.t))
+    return {"h_over_h0": hb, "v_over_torricelli0": vb, "v_err": eb,
+            "exponent": float(exponent[0]), "exponent_err": float(np.sqrt(cov[0, 0])),
+            "h0": h0, "v0": v0, "t_half": t_half, "summary": summary}
+
+
+def main(stem: str, granular_dir: str, fluid_dir: str) -> None:
+    cases = {"granular": hopper.load(granular_dir), "fluid": hopper.load(fluid_dir)}
+    curves = {name: depth_curve(run) for name, run in cases.items()}
+    labels = {"granular": f"frictionless disks, e = {cases['granular'].model['e']:g}",
+              "fluid": f"Lennard-Jones liquid, T = {cases['fluid'].model['T']:g}"}
+    fig, (ax_t, ax_h) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
+    for k, (name, run) in enumerate(cases.items()):
+        c = curves[name]
+        v = hopper.running_mean(run.exits.speed, 25) / c["v0"]
+        ax_t.plot(run.exits.t / c["t_half"], v, color=f"C{k}", label=labels[name])
+        h_t = np.interp(run.exits.t, run.t, run.fill_heights())
+        ax_t.plot(run.exits.t / c["t_half"], np.sqrt(h_t / c["h0"]), color=f"C{k}",
+                  ls=":", lw=1)
+        ax_h.errorbar(c["h_over_h0"], c["v_over_torricelli0"], yerr=c["v_err"],
+                      marker="o", color=f"C{k}", capsize=2,
+                      label=f"{labels[name]}: v ~ h^{c['exponent']:.2f} "
+                            f"+- {c['exponent_err']:.2f}")
+    h = np.linspace(0.05, 1.0, 50)
+    ax_h.plot(h, np.sqrt(h), "k--", lw=1, label="Torricelli: v = sqrt(2 g h), h^0.5")
+    ax_h.plot(h, np.full_like(h, curves["granular"]["v_over_torricelli0"].mean()),
+              "k:", lw=1, label="depth-independent (the paper's grains), h^0")
+    ax_h.set_xscale("log")
+    ax_h.set_yscale("log")
+    ax_h.set_xlabel("fill height h / h0")
+    ax_h.set_ylabel("exit velocity / sqrt(2 g h0)")
+    ax_h.set_title("(b) steady stage, binned by fill height", fontsize=9)
+    ax_h.legend(fontsize=7)
+    ax_t.set_xlabel("t / (time to empty half)")
+    ax_t.set_ylabel("running mean exit velocity / sqrt(2 g h0)")
+    ax_t.set_title("(a) exit velocity; dotted: sqrt(h(t)/h0), Torricelli's decay",
+                   fontsize=9)
+    ax_t.set_ylim(0, None)
+    ax_t.legend(fontsize=8)
+    fig.suptitle("Draining a box through a hole: fluid against grains "
+                 f"(hole {cases['granular'].a:g} D and {cases['fluid'].a:g} sigma)",
+                 fontsize=11)
+    figio.save(fig, stem, {
+        name: {k: v for k, v in c.items() if k != "summary"}
+        | {"a": cases[name].a, "v_mean": c["summary"]["v_mean"],
+           "depth_slope": c["summary"]["depth_slope"],
+           "torricelli_slope": c["summary"]["torricelli_slope"],
+           "parameters": cases[name].model,
+           "engine": cases[name].record["engine"],
+           "engine_version": cases[name].record["engine_version"]}
+        for name, c in curves.items()})
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
