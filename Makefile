@@ -18,6 +18,7 @@ E       ?= 0.95#         restitution of the scenes
 SEED    ?= 15485863#     random seed (LIGGGHTS wants a prime > 10000)
 HOLES   ?= 7 10 12#      hopper: hole widths in D (fig6)
 G       ?= 40#           gravity of the scenes (the paper's stated value)
+MU      ?= 0.5#          fig4: Coulomb friction, disk-disk and disk-wall
 
 # ---- tools -------------------------------------------------------------------
 VENV    := .venv
@@ -30,7 +31,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact settle fig1 fig5 fig6 bench-settle clean-runs
+.PHONY: help figures test venv liggghts contact settle fig1 fig4 fig5 fig6 bench-settle clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -40,6 +41,7 @@ help:
 	@echo "  make contact     figures/contact: restitution, contact time and overlap vs dt/tc"
 	@echo "  make settle      figures/settle: the lattice settles into a triangular packing"
 	@echo "  make fig1        paper fig 1: a Lennard-Jones liquid drains like Torricelli, grains do not"
+	@echo "  make fig4        paper fig 4: an arch blocks a 3 D hole (friction MU)"
 	@echo "  make fig5        paper fig 5: flow patterns through a 10 D hole (+ fig5.gif)"
 	@echo "  make fig6        paper fig 6: exit velocity against time, HOLES (in D)"
 	@echo "  make bench-settle  benchmark: settling on both engines, 1 and 2 ranks"
@@ -50,7 +52,7 @@ help:
 	@echo "Variables: ENGINE=lammps|liggghts (now $(ENGINE)), NP=<MPI ranks> (now $(NP)),"
 	@echo "           SIDE=<lattice side> (now $(SIDE)), E=<restitution> (now $(E)),"
 	@echo "           SEED=<prime> (now $(SEED)), HOLES=<widths in D> (now $(HOLES)),"
-	@echo "           G=<gravity> (now $(G)), RUNS=<dir> (now $(RUNS)),"
+	@echo "           G=<gravity> (now $(G)), MU=<friction> (now $(MU)), RUNS=<dir> (now $(RUNS)),"
 	@echo "           FIGURES=<dir> (now $(FIGURES)), PYTEST_ARGS=..."
 
 # ---- installation ------------------------------------------------------------
@@ -100,6 +102,18 @@ $(RUNS)/hopper/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/
 	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
 	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
 	  -v a $(patsubst a%,%,$(call field,6,$*))
+
+# runs/arch/ENGINE_sSIDE_eE_gG_seedSEED_aA_muMU_npNP: the same with friction
+# (disk-disk and disk-wall), ended by the first jam
+$(RUNS)/arch/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
+                          | $(VENV_OK) $(LIGGGHTS_OK)
+	$(RUN) $< $(@D) --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,8,$*)) --require $(call bed_of,$*) \
+	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
+	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
+	  -v a $(patsubst a%,%,$(call field,6,$*)) \
+	  -v mu $(patsubst mu%,%,$(call field,7,$*)) -v mu_wall $(patsubst mu%,%,$(call field,7,$*)) \
+	  -v t_max 2 -v t_quiet 0.1
 
 # A file that names a figure's inputs, rewritten only when they change, so
 # that a figure is rebuilt when ENGINE (or another setting) changes.
@@ -152,12 +166,18 @@ $(FIGURES)/fig1.png: scripts/fig1.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.
                      $(FLUID_RUN)/done.json $(call inputs_stamp,fig1,$(FIG5_RUN) $(FLUID_RUN))
 	$(PY) scripts/fig1.py $(FIGURES)/fig1 $(FIG5_RUN) $(FLUID_RUN)
 
+FIG4_RUN := $(RUNS)/arch/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a3_mu$(MU)_np$(NP)
+fig4: $(FIGURES)/fig4.png
+$(FIGURES)/fig4.png: scripts/fig4.py $(wildcard analysis/*.py) $(FIG4_RUN)/done.json \
+                     $(call inputs_stamp,fig4,$(FIG4_RUN))
+	$(PY) scripts/fig4.py $(FIGURES)/fig4 $(FIG4_RUN)
+
 fig5: $(FIGURES)/fig5.png
 $(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.json \
                      $(call inputs_stamp,fig5,$(FIG5_RUN))
 	$(PY) scripts/fig5.py $(FIGURES)/fig5 $(FIG5_RUN)
 
-figures: contact settle fig1 fig5 fig6
+figures: contact settle fig1 fig4 fig5 fig6
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench-settle: | $(VENV_OK) $(LIGGGHTS_OK)
