@@ -31,7 +31,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact settle fig1 fig4 fig5 fig6 bench-settle clean-runs
+.PHONY: help figures test venv liggghts contact settle fig1 fig3 fig4 fig5 fig6 bench-settle clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -41,6 +41,7 @@ help:
 	@echo "  make contact     figures/contact: restitution, contact time and overlap vs dt/tc"
 	@echo "  make settle      figures/settle: the lattice settles into a triangular packing"
 	@echo "  make fig1        paper fig 1: a Lennard-Jones liquid drains like Torricelli, grains do not"
+	@echo "  make fig3        paper figs 1b, 3: free surface, tip and repose angles (8 D hole, MU)"
 	@echo "  make fig4        paper fig 4: an arch blocks a 3 D hole (friction MU)"
 	@echo "  make fig5        paper fig 5: flow patterns through a 10 D hole (+ fig5.gif)"
 	@echo "  make fig6        paper fig 6: exit velocity against time, HOLES (in D)"
@@ -82,13 +83,16 @@ $(RUNS)/collision/%/done.json: decks/collision.in $(DECKS_COMMON) | $(VENV_OK) $
 	  -v steps_per_contact $(patsubst spc%,%,$(call field,4,$*)) \
 	  -v allow_unstable_dt 1 -v vmax 15 -v copies 16
 
-# runs/settle/ENGINE_sSIDE_eE_gG_tTMAX_seedSEED_npNP
+# runs/settle/ENGINE_sSIDE_eE_gG_tTMAX_seedSEED_npNP[_muMU]; with _muMU the
+# bed settles with friction MU (disks and walls)
 $(RUNS)/settle/%/done.json: decks/settle.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGGHTS_OK)
 	$(RUN) $< $(@D) --engine $(call field,1,$*) \
 	  --np $(patsubst np%,%,$(call field,7,$*)) \
 	  -v side $(patsubst s%,%,$(call field,2,$*)) -v e $(patsubst e%,%,$(call field,3,$*)) \
 	  -v g $(patsubst g%,%,$(call field,4,$*)) -v t_max $(patsubst t%,%,$(call field,5,$*)) \
-	  -v seed $(patsubst seed%,%,$(call field,6,$*))
+	  -v seed $(patsubst seed%,%,$(call field,6,$*)) \
+	  $(if $(call field,8,$*),-v mu $(patsubst mu%,%,$(call field,8,$*)) \
+	    -v mu_wall $(patsubst mu%,%,$(call field,8,$*)))
 
 # runs/hopper/ENGINE_sSIDE_eE_gG_seedSEED_aA_npNP starts from the settled bed
 # runs/settle/ENGINE_sSIDE_eE_gG_t6_seedSEED_np1
@@ -104,16 +108,26 @@ $(RUNS)/hopper/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/
 	  -v a $(patsubst a%,%,$(call field,6,$*))
 
 # runs/arch/ENGINE_sSIDE_eE_gG_seedSEED_aA_muMU_npNP: the same with friction
-# (disk-disk and disk-wall), ended by the first jam
+# (disk-disk and disk-wall), ended when the flow stops; runs/archf/... the
+# same from a bed settled with that friction (less ordered)
+friction_bed_of = $(call bed_of,$1)_$(call field,7,$1)
+$(RUNS)/arch/%/done.json: BED = $(call bed_of,$*)
+$(RUNS)/archf/%/done.json: BED = $(call friction_bed_of,$*)
 $(RUNS)/arch/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
                           | $(VENV_OK) $(LIGGGHTS_OK)
+	$(ARCH_RUN)
+$(RUNS)/archf/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call friction_bed_of,$$*)/done.json \
+                           | $(VENV_OK) $(LIGGGHTS_OK)
+	$(ARCH_RUN)
+define ARCH_RUN
 	$(RUN) $< $(@D) --engine $(call field,1,$*) \
-	  --np $(patsubst np%,%,$(call field,8,$*)) --require $(call bed_of,$*) \
-	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
+	  --np $(patsubst np%,%,$(call field,8,$*)) --require $(BED) \
+	  -v bed $(CURDIR)/$(BED)/bed.data \
 	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
 	  -v a $(patsubst a%,%,$(call field,6,$*)) \
 	  -v mu $(patsubst mu%,%,$(call field,7,$*)) -v mu_wall $(patsubst mu%,%,$(call field,7,$*)) \
-	  -v t_max 2 -v t_quiet 0.1
+	  -v t_max 5 -v t_quiet 0.1
+endef
 
 # A file that names a figure's inputs, rewritten only when they change, so
 # that a figure is rebuilt when ENGINE (or another setting) changes.
@@ -172,12 +186,19 @@ $(FIGURES)/fig4.png: scripts/fig4.py $(wildcard analysis/*.py) $(FIG4_RUN)/done.
                      $(call inputs_stamp,fig4,$(FIG4_RUN))
 	$(PY) scripts/fig4.py $(FIGURES)/fig4 $(FIG4_RUN)
 
+FIG3_RUNS := $(RUNS)/arch/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a8_mu$(MU)_np$(NP) \
+             $(RUNS)/archf/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a8_mu$(MU)_np$(NP)
+fig3: $(FIGURES)/fig3.png
+$(FIGURES)/fig3.png: scripts/fig3.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(FIG3_RUNS)) \
+                     $(call inputs_stamp,fig3,$(FIG3_RUNS))
+	$(PY) scripts/fig3.py $(FIGURES)/fig3 $(FIG3_RUNS)
+
 fig5: $(FIGURES)/fig5.png
 $(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.json \
                      $(call inputs_stamp,fig5,$(FIG5_RUN))
 	$(PY) scripts/fig5.py $(FIGURES)/fig5 $(FIG5_RUN)
 
-figures: contact settle fig1 fig4 fig5 fig6
+figures: contact settle fig1 fig3 fig4 fig5 fig6
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench-settle: | $(VENV_OK) $(LIGGGHTS_OK)

@@ -10,7 +10,7 @@ its hard disks. The tests bound the slope at half of Torricelli's.
 import numpy as np
 import pytest
 
-from analysis import collision, hopper, trajectory
+from analysis import hopper, trajectory
 from conftest import ENGINES, SEEDS, run_notebook, runner
 
 T_MAX = 0.8  # long enough for the steady stage of a 10 D hole (t ~ 0.1-0.9)

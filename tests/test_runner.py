@@ -8,7 +8,7 @@ import time
 import pytest
 
 from analysis import trajectory
-from conftest import ENGINES, REPO, runner
+from conftest import ENGINES, REPO
 
 RUN_PY = [sys.executable, str(REPO / "scripts" / "run.py")]
 

@@ -1,0 +1,128 @@
+"""The free surface of a draining bed, its dip and angles, and the boundary
+between the flowing and the resting parts.
+
+The surface h(x) is read off a coarse-grained density field: the disks are
+smeared with a Gaussian of width `smoothing` D (mirrored at the floor), and
+h(x) is the highest point of each column where the density still reaches
+`level` n_c. An isolated disk flying above the bed peaks at
+sqrt(3)/(4 pi) ~ 0.14 n_c for a 1 D kernel, well below the default level
+0.5, so it is ignored; the kernel also bridges the gaps of a lattice.
+Lengths in L, angles in degrees from the horizontal.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .structure import close_packing_density
+
+
+def density_field(pos: np.ndarray, D: float, width: float, height: float,
+                  smoothing: float = 1.0, cell: float = 0.25):
+    """(x, y, n / n_c) on a grid of cells of `cell` D over [0, width] x
+    [0, height]; n_c = 2 / (sqrt(3) D^2)."""
+    if len(pos) == 0:
+        raise ValueError("no disks: there is no bed")
+    s = smoothing * D
+    x = np.arange(0.5 * cell * D, width, cell * D)
+    y = np.arange(0.5 * cell * D, height, cell * D)
+    gx = np.exp(-0.5 * ((x[:, None] - pos[None, :, 0]) / s) ** 2)
+    gy = (np.exp(-0.5 * ((y[:, None] - pos[None, :, 1]) / s) ** 2)
+          + np.exp(-0.5 * ((y[:, None] + pos[None, :, 1]) / s) ** 2))
+    n = gx @ gy.T / (2 * np.pi * s**2)
+    return x, y, n / close_packing_density(D)
+
+
+def free_surface(pos: np.ndarray, D: float, width: float, height: float,
+                 level: float = 0.5, smoothing: float = 1.0, cell: float = 0.25):
+    """(x, h): the free surface of every column [L]; 0 where a column is
+    empty."""
+    x, y, n = density_field(pos, D, width, height, smoothing, cell)
+    dense = n >= level
+    top = np.where(dense.any(axis=1), len(y) - 1 - np.argmax(dense[:, ::-1], axis=1), -1)
+    h = np.where(top >= 0, y[np.clip(top, 0, None)], 0.0)
+    return x, h
+
+
+@dataclass(frozen=True)
+class Dip:
+    """x: position of the surface's lowest point; depth: how far it lies
+    below the rims (the highest surface on either side) [L]; left and right:
+    flank angles [deg], nan where a flank is too short to fit."""
+
+    x: float
+    depth: float
+    left: float
+    right: float
+
+
+def flank_angle(x: np.ndarray, h: np.ndarray) -> float:
+    """Angle of the least-squares line through a flank [deg]."""
+    if len(x) < 3 or np.ptp(x) == 0:
+        return float("nan")
+    return float(np.degrees(np.arctan(abs(np.polyfit(x, h, 1)[0]))))
+
+
+def find_dip(x: np.ndarray, h: np.ndarray, lo: float = 0.2, hi: float = 0.8,
+             margin: float = 0.0) -> Dip:
+    """The dip of a surface and the angle of each flank.
+
+    Each flank is fitted where the surface climbs from lo to hi of the way
+    from the dip to its rim, so the rounded bottom and the shoulders are
+    left out. margin [L]: columns this close to a side wall are ignored.
+    """
+    keep = (x >= x.min() + margin) & (x <= x.max() - margin)
+    x, h = x[keep], h[keep]
+    k = int(np.argmin(h))
+    left_rim, right_rim = h[: k + 1].max(), h[k:].max()
+    depth = min(left_rim, right_rim) - h[k]
+    # the bottom may be flat over a few columns: take its middle
+    a = b = k
+    while a > 0 and h[a - 1] <= h[k] + 0.05 * depth:
+        a -= 1
+    while b < len(h) - 1 and h[b + 1] <= h[k] + 0.05 * depth:
+        b += 1
+
+    def flank(xs, hs, rim):
+        rise = (hs - h[k]) / max(rim - h[k], 1e-300)
+        sel = (rise >= lo) & (rise <= hi)
+        return flank_angle(xs[sel], hs[sel])
+
+    return Dip(float(0.5 * (x[a] + x[b])), float(depth),
+               flank(x[: k + 1], h[: k + 1], left_rim),
+               flank(x[k:], h[k:], right_rim))
+
+
+def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
+                    centre: float, speed: float, rows: np.ndarray):
+    """Where the flowing region meets the resting one, on each side.
+
+    For each height in `rows` [L], the outermost disk on each side of
+    `centre` (within a band of one D) that moves faster than `speed`.
+    Returns (left x, right x) per row (nan where no disk moves) and the
+    angle [deg] of the line fitted through each side's boundary points.
+    """
+    moving = np.hypot(vel[:, 0], vel[:, 1]) > speed
+    left = np.full(len(rows), np.nan)
+    right = np.full(len(rows), np.nan)
+    for i, y in enumerate(rows):
+        band = moving & (np.abs(pos[:, 1] - y) < 0.5 * D)
+        xs = pos[band, 0]
+        if np.any(xs < centre):
+            left[i] = xs[xs < centre].min()
+        if np.any(xs > centre):
+            right[i] = xs[xs > centre].max()
+    angles = []
+    for side in (left, right):
+        ok = np.isfinite(side) & (side > D) & (side < width - D)  # off the walls
+        angles.append(flank_angle(side[ok], rows[ok]))
+    return left, right, angles[0], angles[1]
+
+
+def find_peak(x: np.ndarray, h: np.ndarray, lo: float = 0.2, hi: float = 0.8,
+              margin: float = 0.0) -> Dip:
+    """A heap: its top, its height above the lower of its two feet, and the
+    angle of each side [deg] (find_dip of the upside-down surface)."""
+    dip = find_dip(x, -h, lo, hi, margin)
+    return Dip(dip.x, dip.depth, dip.left, dip.right)

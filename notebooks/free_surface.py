@@ -1,0 +1,79 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown]
+# # The free surface during discharge, and the angle of repose
+#
+# Hong & McLennan's fig 3 (glass beads): a dip appears on the free surface
+# above the hole, sharpens into a tip that moves down keeping its angle, and
+# when it reaches the bottom the beads below the surface stay, at an angle
+# of repose: 60 degrees in their lattice simulation, about 40 in their own
+# experiment, 15-20 in others.
+#
+# This notebook extracts h(x, t), the tip angles, the final angle and the
+# boundary between flowing and resting disks from any hopper run, named by
+# `HOPPER_RUN` (default: the lattice run of `make fig3`).
+
+# %%
+import os
+import sys
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
+import matplotlib.pyplot as plt  # noqa: E402
+
+REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+sys.path.insert(0, str(REPO))
+from analysis import hopper, structure, surface  # noqa: E402
+
+rundir = Path(os.environ.get(
+    "HOPPER_RUN", REPO / "runs/arch/lammps_s30_e0.95_g40_seed15485863_a8_mu0.5_np1"))
+run = hopper.load(rundir)
+D, L, g = run.model["D"], run.scene["L"], run.model["g"]
+print(f"hole {run.a:g} D, mu = {run.model['mu']:g}, {len(run.exits)} of "
+      f"{run.traj.n_atoms} disks out")
+
+# %% [markdown]
+# ## h(x) from the coarse-grained density
+# The surface of a column is the highest point where the smoothed density
+# still reaches half of close packing; a lone disk above the bed never does.
+
+# %%
+frames = np.unique(np.linspace(0, run.traj.n_frames - 1, 6).astype(int))
+for k in frames:
+    play = run.traj.types[k] == 1
+    x, h = surface.free_surface(run.traj.pos[k][play], D, L, 0.9 * L)
+    dip = surface.find_dip(x, h, margin=2 * D)
+    plt.plot(x, h, label=f"t = {run.t[k]:.2f}")
+    print(f"t = {run.t[k]:.2f}: dip at x = {dip.x:.3f}, {dip.depth / D:.1f} D deep, "
+          f"flanks {dip.left:.0f} and {dip.right:.0f} deg")
+plt.xlabel("x / L")
+plt.ylabel("h / L")
+plt.legend(fontsize=7);
+
+# %% [markdown]
+# ## Flowing and resting regions
+# A disk flows when it moves faster than 0.2 sqrt(g D); on each side the
+# outermost flowing disk of each row marks the boundary.
+
+# %%
+k = int(np.argmax(run.out >= 0.3 * run.traj.n_atoms))
+play = run.traj.types[k] == 1
+rows = np.arange(1, 25) * structure.ROW * D
+left, right, a_left, a_right = surface.active_boundary(
+    run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L,
+    0.2 * np.sqrt(g * D), rows)
+print(f"t = {run.t[k]:.2f}: boundary at {a_left:.0f} (left) and {a_right:.0f} (right) deg")
+speed = np.hypot(*run.traj.vel[k][play].T)
+plt.scatter(*run.traj.pos[k][play].T, c=speed, s=6, cmap="magma")
+plt.plot(left, rows, "c.-", right, rows, "c.-")
+plt.gca().set_aspect("equal");

@@ -1,0 +1,126 @@
+"""Figure `fig3` (paper figs 1b and 3): the free surface during discharge.
+
+    python scripts/fig3.py FIGURES/fig3 LATTICE_RUN [FRICTION_BED_RUN]
+
+Each RUN is a decks/hopper.in run (with friction, so that a pile remains).
+For each: the free surface h(x) at a sequence of times, the dip's tip
+angles fitted on both flanks, the residual pile's angle of repose, and the
+boundary between the flowing and the resting disks while the bed drains.
+LATTICE_RUN starts from the triangular packing of decks/settle.in;
+FRICTION_BED_RUN from a bed settled with friction, which crystallizes less
+(56% of its disks crystalline against 88%): a first step towards telling
+the lattice's 60 degrees from a true angle of repose.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from analysis import hopper, structure, surface  # noqa: E402
+from scripts import figio  # noqa: E402
+
+N_PROFILES = 7
+ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
+ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
+
+
+def extract(run: hopper.HopperRun) -> dict:
+    D, L = run.model["D"], run.scene["L"]
+    N = run.traj.n_atoms
+    height = 0.9 * L
+    last = run.traj.n_frames - 1
+    frames = np.unique(np.linspace(0, last, N_PROFILES).astype(int))
+    profiles, tips = [], []
+    for k in frames:
+        play = run.traj.types[k] == 1
+        x, h = surface.free_surface(run.traj.pos[k][play], D, L, height)
+        dip = surface.find_dip(x, h, margin=2 * D)
+        profiles.append({"t": float(run.t[k]), "out": int(run.out[k]), "x": x, "h": h})
+        tips.append({"t": float(run.t[k]), "x": dip.x, "depth": dip.depth,
+                     "left": dip.left, "right": dip.right})
+    final = tips[-1]
+    # nan when no pile is left to have an angle (both flanks unfittable)
+    flanks = [a for a in (final["left"], final["right"]) if np.isfinite(a)]
+    repose = float(np.mean(flanks)) if flanks else float("nan")
+    k = int(np.argmax(run.out >= ACTIVE_AT * N))
+    play = run.traj.types[k] == 1
+    rows = np.arange(1, 25) * structure.ROW * D
+    speed = ACTIVE_SPEED * np.sqrt(run.model["g"] * D)
+    left, right, a_left, a_right = surface.active_boundary(
+        run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L, speed, rows)
+    return {"profiles": profiles, "tips": tips, "repose_angle_deg": repose,
+            "active": {"t": float(run.t[k]), "rows": rows, "left": left, "right": right,
+                       "angle_left": a_left, "angle_right": a_right},
+            "disks_left": int(N - run.out[-1]), "N": N}
+
+
+def main(stem: str, rundirs: list[str]) -> None:
+    runs = [hopper.load(d) for d in rundirs]
+    names = ["lattice bed", "bed settled with friction"][: len(runs)]
+    results = [extract(r) for r in runs]
+    fig, axes = plt.subplots(len(runs), 2, figsize=(13, 4.6 * len(runs)),
+                             layout="constrained", squeeze=False)
+    for (ax_p, ax_a), run, res, name in zip(axes, runs, results, names):
+        D, L = run.model["D"], run.scene["L"]
+        cmap = plt.get_cmap("viridis")
+        for i, (p, tip) in enumerate(zip(res["profiles"], res["tips"])):
+            c = cmap(i / max(1, len(res["profiles"]) - 1))
+            ax_p.plot(p["x"], p["h"], color=c,
+                      label=f"t = {p['t']:.2f} ({p['out']} out): tip "
+                            f"{tip['left']:.0f}/{tip['right']:.0f} deg")
+        lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]
+        ax_p.plot([0, lo], [0, 0], "k", [hi, L], [0, 0], "k", lw=2)
+        ax_p.set_xlim(0, L)
+        ax_p.set_ylim(-0.02, 0.85 * L)
+        ax_p.set_aspect("equal")
+        ax_p.set_xlabel("x / L")
+        ax_p.set_ylabel("free surface h / L")
+        ax_p.set_title(f"{name}: surface profiles; final angle of repose "
+                       f"{res['repose_angle_deg']:.0f} deg, {res['disks_left']} disks left",
+                       fontsize=9)
+        ax_p.legend(fontsize=6, loc="upper right")
+        k = int(np.argmax(run.t >= res["active"]["t"]))
+        play = run.traj.types[k] == 1
+        speed = np.hypot(*run.traj.vel[k][play].T) / np.sqrt(run.model["g"] * D)
+        sc = ax_a.scatter(*run.traj.pos[k][play].T, c=speed, s=8, cmap="magma",
+                          vmin=0, vmax=np.percentile(speed, 95))
+        act = res["active"]
+        ax_a.plot(act["left"], act["rows"], "c.-", act["right"], act["rows"], "c.-")
+        ax_a.set_xlim(0, L)
+        ax_a.set_ylim(-0.02, 0.85 * L)
+        ax_a.set_aspect("equal")
+        fig.colorbar(sc, ax=ax_a, label="speed / sqrt(g D)", shrink=0.8)
+        ax_a.set_title(f"{name}, t = {act['t']:.2f}: flowing (> {ACTIVE_SPEED} "
+                       f"sqrt(gD)) vs resting; boundary {act['angle_left']:.0f} / "
+                       f"{act['angle_right']:.0f} deg", fontsize=9)
+    fig.suptitle(f"Free surface during discharge through {runs[0].a:g} D, mu = "
+                 f"{runs[0].model['mu']:g}; paper: lattice 60 deg, experiment ~40 deg",
+                 fontsize=11)
+    first = results[0]
+    figio.save(fig, stem, {
+        "times": [p["t"] for p in first["profiles"]],
+        "profiles": [{"x": p["x"], "h": p["h"]} for p in first["profiles"]],
+        "tip_angle_deg": [{"t": t["t"], "left": t["left"], "right": t["right"]}
+                          for t in first["tips"]],
+        "dip_depth": [t["depth"] for t in first["tips"]],
+        "repose_angle_deg": first["repose_angle_deg"],
+        "active_boundary_angle_deg": float(np.nanmean([first["active"]["angle_left"],
+                                                       first["active"]["angle_right"]])),
+        "runs": [{"name": n, "repose_angle_deg": r["repose_angle_deg"],
+                  "active_boundary_angle_deg": [r["active"]["angle_left"],
+                                                r["active"]["angle_right"]],
+                  "tips": r["tips"], "disks_left": r["disks_left"]}
+                 for n, r in zip(names, results)],
+        "engine": runs[0].record["engine"],
+        "engine_version": runs[0].record["engine_version"],
+        "parameters": runs[0].model, "a_over_D": runs[0].a,
+        "active_speed_over_sqrt_gD": ACTIVE_SPEED,
+    })
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2:])

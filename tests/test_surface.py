@@ -1,0 +1,109 @@
+"""analysis.surface on beds of known geometry: a flat bed, a V, a heap, and
+a bed with a dilute gas above it."""
+import numpy as np
+import pytest
+
+from analysis import structure, surface
+from conftest import run_notebook
+
+D, W, H = 0.03, 1.0, 0.6
+
+
+def lattice_below(surface_of_x):
+    """Triangular-lattice disk centres under the line y = surface(x) - D/2."""
+    pts = []
+    row = 0
+    while (y := (0.5 + row * structure.ROW) * D) < H:
+        x = (0.5 + 0.5 * (row % 2)) * D
+        while x < W - 0.5 * D:
+            if y <= surface_of_x(x) - 0.5 * D:
+                pts.append((x, y))
+            x += D
+        row += 1
+    return np.array(pts)
+
+
+def test_flat_bed_has_a_flat_surface():
+    pos = lattice_below(lambda x: 0.4)
+    x, h = surface.free_surface(pos, D, W, H)
+    inner = (x > 2 * D) & (x < W - 2 * D)
+    assert np.ptp(h[inner]) < 0.5 * D
+    assert abs(np.median(h[inner]) - 0.4) < D
+    assert surface.find_dip(x, h, margin=2 * D).depth < 0.5 * D
+
+
+@pytest.mark.parametrize("angle", [25.0, 40.0, 60.0])
+def test_v_of_known_angle(angle):
+    slope = np.tan(np.radians(angle))
+    pos = lattice_below(lambda x: 0.1 + slope * abs(x - 0.5))
+    x, h = surface.free_surface(pos, D, W, H + 0.5)
+    dip = surface.find_dip(x, h, margin=2 * D)
+    assert dip.x == pytest.approx(0.5, abs=D)
+    assert dip.left == pytest.approx(angle, abs=2.0)
+    assert dip.right == pytest.approx(angle, abs=2.0)
+
+
+def test_heap():
+    pos = lattice_below(lambda x: 0.45 - np.tan(np.radians(30.0)) * abs(x - 0.5))
+    x, h = surface.free_surface(pos, D, W, H)
+    peak = surface.find_peak(x, h, margin=2 * D)
+    assert peak.x == pytest.approx(0.5, abs=D)
+    assert peak.left == pytest.approx(30.0, abs=2.0)
+    assert peak.right == pytest.approx(30.0, abs=2.0)
+
+
+def test_dilute_gas_above_is_ignored():
+    bed = lattice_below(lambda x: 0.3)
+    rng = np.random.default_rng(3)
+    gas = np.column_stack([rng.uniform(0, W, 40), rng.uniform(0.35, H, 40)])
+    x, h_bed = surface.free_surface(bed, D, W, H)
+    _, h_gas = surface.free_surface(np.vstack([bed, gas]), D, W, H)
+    inner = (x > 2 * D) & (x < W - 2 * D)
+    assert np.max(np.abs(h_gas - h_bed)[inner]) < 0.5 * D
+
+
+def test_no_disks_is_an_error():
+    with pytest.raises(ValueError, match="no bed"):
+        surface.free_surface(np.empty((0, 2)), D, W, H)
+
+
+def test_active_boundary_of_a_known_wedge():
+    """Disks inside a 60 degree V above x = 0.5 move, the others rest."""
+    pos = lattice_below(lambda x: 0.5)
+    slope = np.tan(np.radians(60.0))
+    inside = pos[:, 1] > slope * (np.abs(pos[:, 0] - 0.5) - 0.1)
+    vel = np.where(inside[:, None], [0.0, -1.0], [0.0, 0.0])
+    rows = np.arange(2, 12) * structure.ROW * D
+    left, right, a_left, a_right = surface.active_boundary(
+        pos, vel, D, W, 0.5, 0.1, rows)
+    assert a_left == pytest.approx(60.0, abs=3.0)
+    assert a_right == pytest.approx(60.0, abs=3.0)
+
+
+def test_real_discharge(shared_run, settled_bed):
+    """A 8 D hole with friction mu = 0.5 (the fig3 run, shortened): the dip's
+    bottom descends, and the flowing region meets the resting lattice along
+    lines near the lattice's 60 degrees (measured 64-65; band 50-75)."""
+    from analysis import hopper
+
+    bed = settled_bed("lammps")
+    run = hopper.load(shared_run("hopper.in", "lammps", requires=[bed],
+                                 bed=bed / "bed.data", a=8, mu=0.5, mu_wall=0.5,
+                                 t_max=0.8, t_quiet=0.1))
+    D, L = run.model["D"], run.scene["L"]
+    bottoms = []
+    for frac in (0.05, 0.15, 0.25, 0.35):
+        k = int(np.argmax(run.out >= frac * run.traj.n_atoms))
+        play = run.traj.types[k] == 1
+        x, h = surface.free_surface(run.traj.pos[k][play], D, L, 0.9 * L)
+        bottoms.append(h[(x > 0.3 * L) & (x < 0.7 * L)].min())
+    assert np.all(np.diff(bottoms) < 0), bottoms
+    k = int(np.argmax(run.out >= 0.3 * run.traj.n_atoms))
+    play = run.traj.types[k] == 1
+    rows = np.arange(1, 25) * structure.ROW * D
+    *_, a_left, a_right = surface.active_boundary(
+        run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L,
+        0.2 * np.sqrt(run.model["g"] * D), rows)
+    assert 50 < a_left < 75 and 50 < a_right < 75, (a_left, a_right)
+    out = run_notebook("free_surface.py", HOPPER_RUN=str(run.path))
+    assert "boundary at" in out
