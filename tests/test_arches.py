@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 from analysis import arches
+from conftest import run_notebook
 
 D = 0.03
 
@@ -87,3 +88,5 @@ def test_friction_jams_a_small_hole_and_the_arch_spans_it(shared_run, settled_be
     free = runs[0.0]
     assert int(free.result["ended"]) == 0  # ran to t_max without jamming
     assert len(free.exits) > 5 * len(jam.exits)
+    out = run_notebook("arches.py", ARCH_RUN=str(jam.path))
+    assert "disks, feet" in out
