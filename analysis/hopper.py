@@ -11,6 +11,7 @@ exit speeds are downward (positive) vertical velocities at y = 0.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -256,8 +257,10 @@ class HopperRun:
     def a(self) -> float:
         return self.scene["a"]
 
+    @cached_property
     def fill_heights(self) -> np.ndarray:
-        """(F,) mean free-surface height of every frame [L]."""
+        """(F,) mean free-surface height of every frame [L], computed once
+        (the figures and steady_summary all use it)."""
         touch = self.model.get("touch")
         return np.array([fill_height(p, ty == 1, self.model["D"], self.scene["L"],
                                      touch=touch)
@@ -302,7 +305,7 @@ def steady_summary(run: HopperRun, window: int = 25) -> dict:
     stages = find_stages(run.exits, window=window)
     stats = stage_statistics(run.exits, stages)
     steady = stats[1]
-    h = np.interp(run.exits.t, run.t, run.fill_heights())
+    h = np.interp(run.exits.t, run.t, run.fill_heights)
     sel = (run.exits.t >= stages.t1) & (run.exits.t < stages.t2)
     slope, slope_err = depth_slope(run.exits.speed[sel], h[sel])
     duration = stages.t2 - stages.t1

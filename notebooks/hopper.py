@@ -90,7 +90,7 @@ print(f"steady stage: v = {summary['v_mean']:.2f} +- {summary['v_sem']:.2f}, "
       f"v / sqrt(g a) = {summary['v_over_sqrt_ga']:.2f}")
 print(f"slope of v against sqrt(h): {summary['depth_slope']:.2f} +- "
       f"{summary['depth_slope_err']:.2f}; Torricelli: {summary['torricelli_slope']:.2f}")
-h = np.interp(run.exits.t, run.t, run.fill_heights())
+h = np.interp(run.exits.t, run.t, run.fill_heights)
 steady = (run.exits.t >= stages.t1) & (run.exits.t < stages.t2)
 plt.plot(np.sqrt(h[steady]), run.exits.speed[steady], ".", ms=2)
 x = np.linspace(0, np.sqrt(h.max()), 20)

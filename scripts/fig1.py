@@ -28,7 +28,7 @@ N_BINS = 8
 def depth_curve(run: hopper.HopperRun) -> dict:
     """Steady-stage exit velocity binned by fill height, normalised."""
     summary = hopper.steady_summary(run)
-    heights = run.fill_heights()
+    heights = run.fill_heights
     h0 = heights[0]
     v0 = np.sqrt(2 * run.model["g"] * h0)
     h = np.interp(run.exits.t, run.t, heights)
@@ -54,7 +54,7 @@ def main(stem: str, granular_dir: str, fluid_dir: str) -> None:
         c = curves[name]
         v = hopper.running_mean(run.exits.speed, 25) / c["v0"]
         ax_t.plot(run.exits.t / c["t_half"], v, color=f"C{k}", label=labels[name])
-        h_t = np.interp(run.exits.t, run.t, run.fill_heights())
+        h_t = np.interp(run.exits.t, run.t, run.fill_heights)
         ax_t.plot(run.exits.t / c["t_half"], np.sqrt(h_t / c["h0"]), color=f"C{k}",
                   ls=":", lw=1)
         ax_h.errorbar(c["h_over_h0"], c["v_over_torricelli0"], yerr=c["v_err"],

@@ -57,7 +57,7 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax.legend(fontsize=7, loc="upper right")
         ax.set_ylim(0, None)
         # (b) v against sqrt(h) in the steady stage, binned
-        h = np.interp(ex.t, run.t, run.fill_heights())
+        h = np.interp(ex.t, run.t, run.fill_heights)
         sel = (ex.t >= row["t1"]) & (ex.t < row["t2"])
         bins = np.array_split(np.argsort(h[sel]), 8)
         xs = [np.sqrt(h[sel][b]).mean() for b in bins if len(b)]
@@ -71,7 +71,7 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax_r.step(edges[:-1], hopper.discharge_rate(ex.t, edges), where="post",
                   color=colour, label=f"a = {run.a:g} D")
     ax_v[-1].set_xlabel("t / tau")
-    x = np.linspace(0, np.sqrt(runs[0].fill_heights().max()), 50)
+    x = np.linspace(0, np.sqrt(runs[0].fill_heights.max()), 50)
     ax_h.plot(x, np.sqrt(2 * runs[0].model["g"]) * x, "k--", lw=1,
               label=f"fluid: sqrt(2 g h), slope {np.sqrt(2 * runs[0].model['g']):.2f}")
     ax_h.set_xlabel("sqrt(fill height h / L)")
