@@ -19,6 +19,7 @@ SEED    ?= 15485863#     random seed (LIGGGHTS wants a prime > 10000)
 HOLES   ?= 7 10 12#      hopper: hole widths in D (fig6)
 G       ?= 40#           gravity of the scenes (the paper's stated value)
 MU      ?= 0.5#          fig4: Coulomb friction, disk-disk and disk-wall
+PD      ?= 0.15#         disordered beds: diameters uniform in D (1 -+ PD)
 
 # ---- tools -------------------------------------------------------------------
 VENV    := .venv
@@ -31,7 +32,7 @@ export MPLBACKEND := Agg
 
 DECKS_COMMON := $(wildcard decks/common/*.in decks/lammps/*.in decks/liggghts/*.in)
 
-.PHONY: help figures test venv liggghts contact settle fig1 fig3 fig4 fig5 fig6 bench-settle clean-runs
+.PHONY: help figures test venv liggghts contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging speed-accuracy stability-map beverloo bench clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -45,7 +46,15 @@ help:
 	@echo "  make fig4        paper fig 4: an arch blocks a 3 D hole (friction MU)"
 	@echo "  make fig5        paper fig 5: flow patterns through a 10 D hole (+ fig5.gif)"
 	@echo "  make fig6        paper fig 6: exit velocity against time, HOLES (in D)"
-	@echo "  make bench-settle  benchmark: settling on both engines, 1 and 2 ranks"
+	@echo "  make fig7        paper fig 7: vibrated floor, omega >> and << the collision rate"
+	@echo "  make onset       expansion and temperature against Gamma: fixed A vs fixed omega"
+	@echo "  make clogging    jamming probability against the hole (CLOG_SEEDS runs each, MU 0 and"
+	@echo "                   0.5) and avalanche sizes under repeated tapping"
+	@echo "  make speed-accuracy  error against cost over stiffness and dt/tc, per scene"
+	@echo "  make stability-map   stable / inaccurate / unstable over (kn, dt/tc); the guards"
+	@echo "  make beverloo    beyond the paper: the 2D Beverloo law from 2e4-disk silos (BEV_HOLES)"
+	@echo "  make bench       benchmark: settling on LAMMPS gran/hooke, LAMMPS granular and"
+	@echo "                   LIGGGHTS (1 and 2 ranks), and a chute like LAMMPS's bench/in.chute"
 	@echo "  make venv        the Python venv with the pinned LAMMPS wheel"
 	@echo "  make liggghts    LIGGGHTS 3.8 and OpenMPI from Debian (apt)"
 	@echo "  make clean-runs  delete $(RUNS)/"
@@ -53,7 +62,8 @@ help:
 	@echo "Variables: ENGINE=lammps|liggghts (now $(ENGINE)), NP=<MPI ranks> (now $(NP)),"
 	@echo "           SIDE=<lattice side> (now $(SIDE)), E=<restitution> (now $(E)),"
 	@echo "           SEED=<prime> (now $(SEED)), HOLES=<widths in D> (now $(HOLES)),"
-	@echo "           G=<gravity> (now $(G)), MU=<friction> (now $(MU)), RUNS=<dir> (now $(RUNS)),"
+	@echo "           G=<gravity> (now $(G)), MU=<friction> (now $(MU)), PD=<dispersity> (now $(PD)),"
+	@echo "           RUNS=<dir> (now $(RUNS)),"
 	@echo "           FIGURES=<dir> (now $(FIGURES)), PYTEST_ARGS=..."
 
 # ---- installation ------------------------------------------------------------
@@ -83,8 +93,9 @@ $(RUNS)/collision/%/done.json: decks/collision.in $(DECKS_COMMON) | $(VENV_OK) $
 	  -v steps_per_contact $(patsubst spc%,%,$(call field,4,$*)) \
 	  -v allow_unstable_dt 1 -v vmax 15 -v copies 16
 
-# runs/settle/ENGINE_sSIDE_eE_gG_tTMAX_seedSEED_npNP[_muMU]; with _muMU the
-# bed settles with friction MU (disks and walls)
+# runs/settle/ENGINE_sSIDE_eE_gG_tTMAX_seedSEED_npNP[_muMU[_pdW]]; with _muMU
+# the bed settles with friction MU (disks and walls), with _pdW its disks are
+# polydisperse, diameters uniform in D (1 -+ W), drawn with SEED (LAMMPS only)
 $(RUNS)/settle/%/done.json: decks/settle.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGGHTS_OK)
 	$(RUN) $< $(@D) --engine $(call field,1,$*) \
 	  --np $(patsubst np%,%,$(call field,7,$*)) \
@@ -92,7 +103,9 @@ $(RUNS)/settle/%/done.json: decks/settle.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGG
 	  -v g $(patsubst g%,%,$(call field,4,$*)) -v t_max $(patsubst t%,%,$(call field,5,$*)) \
 	  -v seed $(patsubst seed%,%,$(call field,6,$*)) \
 	  $(if $(call field,8,$*),-v mu $(patsubst mu%,%,$(call field,8,$*)) \
-	    -v mu_wall $(patsubst mu%,%,$(call field,8,$*)))
+	    -v mu_wall $(patsubst mu%,%,$(call field,8,$*))) \
+	  $(if $(call field,9,$*),-v dispersity $(patsubst pd%,%,$(call field,9,$*)) \
+	    -v dispersity_seed $(patsubst seed%,%,$(call field,6,$*)))
 
 # runs/hopper/ENGINE_sSIDE_eE_gG_seedSEED_aA_npNP starts from the settled bed
 # runs/settle/ENGINE_sSIDE_eE_gG_t6_seedSEED_np1
@@ -109,14 +122,20 @@ $(RUNS)/hopper/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/
 
 # runs/arch/ENGINE_sSIDE_eE_gG_seedSEED_aA_muMU_npNP: the same with friction
 # (disk-disk and disk-wall), ended when the flow stops; runs/archf/... the
-# same from a bed settled with that friction (less ordered)
+# same from a bed settled with that friction (less ordered); runs/archp/...
+# the same from a frictionless polydisperse bed (disordered, LAMMPS only)
 friction_bed_of = $(call bed_of,$1)_$(call field,7,$1)
+polydisperse_bed_of = $(call bed_of,$1)_mu0_pd$(PD)
 $(RUNS)/arch/%/done.json: BED = $(call bed_of,$*)
 $(RUNS)/archf/%/done.json: BED = $(call friction_bed_of,$*)
+$(RUNS)/archp/%/done.json: BED = $(call polydisperse_bed_of,$*)
 $(RUNS)/arch/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
                           | $(VENV_OK) $(LIGGGHTS_OK)
 	$(ARCH_RUN)
 $(RUNS)/archf/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call friction_bed_of,$$*)/done.json \
+                           | $(VENV_OK) $(LIGGGHTS_OK)
+	$(ARCH_RUN)
+$(RUNS)/archp/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call polydisperse_bed_of,$$*)/done.json \
                            | $(VENV_OK) $(LIGGGHTS_OK)
 	$(ARCH_RUN)
 define ARCH_RUN
@@ -127,6 +146,44 @@ define ARCH_RUN
 	  -v a $(patsubst a%,%,$(call field,6,$*)) \
 	  -v mu $(patsubst mu%,%,$(call field,7,$*)) -v mu_wall $(patsubst mu%,%,$(call field,7,$*)) \
 	  -v t_max 5 -v t_quiet 0.1
+endef
+
+# runs/vibrate/ENGINE_sSIDE_eE_gG_seedSEED_aA_wOMEGA_FLOOR_hH_tT_npNP: the
+# bed settled with the same e and g vibrated with amplitude A (in D) and
+# angular frequency OMEGA, FLOOR = moving | stationary, in a box H tall,
+# for a time T
+$(RUNS)/vibrate/%/done.json: decks/vibrate.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
+                             | $(VENV_OK) $(LIGGGHTS_OK)
+	$(RUN) $< $(@D) --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,11,$*)) --require $(call bed_of,$*) \
+	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
+	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
+	  -v A_D $(patsubst a%,%,$(call field,6,$*)) -v omega $(patsubst w%,%,$(call field,7,$*)) \
+	  -v floor $(call field,8,$*) -v H $(patsubst h%,%,$(call field,9,$*)) \
+	  -v t_run $(patsubst t%,%,$(call field,10,$*))
+
+# runs/clog/ENGINE_sSIDE_eE_gG_seedSEED_aA_muMU_pdW_nNSTOP_npNP: one member of
+# a clogging ensemble: its own polydisperse bed (dispersity W, drawn with
+# SEED, settled without friction), discharged with friction MU; ends jammed
+# or after NSTOP exits.
+# runs/stir/ENGINE_sSIDE_eE_gG_seedSEED_aA_muMU_pdW_kSTIRS_npNP: the same,
+# tapped after each of its first STIRS jams (avalanches)
+clog_bed_of = $(call bed_of,$1)_mu0_$(call field,8,$1)
+$(RUNS)/clog/%/done.json $(RUNS)/stir/%/done.json: BED = $(call clog_bed_of,$*)
+$(RUNS)/clog/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call clog_bed_of,$$*)/done.json \
+                          | $(VENV_OK) $(LIGGGHTS_OK)
+	$(CLOG_RUN) -v n_stop $(patsubst n%,%,$(call field,9,$*)) -v t_max 3
+$(RUNS)/stir/%/done.json: decks/hopper.in $(DECKS_COMMON) $$(call clog_bed_of,$$*)/done.json \
+                          | $(VENV_OK) $(LIGGGHTS_OK)
+	$(CLOG_RUN) -v n_stirs $(patsubst k%,%,$(call field,9,$*)) -v t_max 6
+define CLOG_RUN
+	$(RUN) $< $(@D) --quiet --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,10,$*)) --require $(BED) \
+	  -v bed $(CURDIR)/$(BED)/bed.data \
+	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
+	  -v a $(patsubst a%,%,$(call field,6,$*)) \
+	  -v mu $(patsubst mu%,%,$(call field,7,$*)) -v mu_wall $(patsubst mu%,%,$(call field,7,$*)) \
+	  -v t_quiet 0.1
 endef
 
 # A file that names a figure's inputs, rewritten only when they change, so
@@ -188,6 +245,8 @@ $(FIGURES)/fig4.png: scripts/fig4.py $(wildcard analysis/*.py) $(FIG4_RUN)/done.
 
 FIG3_RUNS := $(RUNS)/arch/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a8_mu$(MU)_np$(NP) \
              $(RUNS)/archf/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a8_mu$(MU)_np$(NP)
+# the disordered bed needs LAMMPS (polydisperse disks: decks/common/disks.in)
+FIG3_RUNS += $(if $(filter lammps,$(ENGINE)),$(RUNS)/archp/$(ENGINE)_s$(SIDE)_e$(E)_g$(G)_seed$(SEED)_a8_mu$(MU)_np$(NP))
 fig3: $(FIGURES)/fig3.png
 $(FIGURES)/fig3.png: scripts/fig3.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(FIG3_RUNS)) \
                      $(call inputs_stamp,fig3,$(FIG3_RUNS))
@@ -198,11 +257,116 @@ $(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.
                      $(call inputs_stamp,fig5,$(FIG5_RUN))
 	$(PY) scripts/fig5.py $(FIGURES)/fig5 $(FIG5_RUN)
 
-figures: contact settle fig1 fig3 fig4 fig5 fig6
+# ---- vibrated floor (paper fig 7) and the onset of fluidization -------------
+# the paper's two regimes, on its stationary floor and on a moving one, with
+# its e = 0.97, in a box tall enough for the 11.5 D stroke
+FIG7_E  := 0.97
+vibrate_run = $(RUNS)/vibrate/$(ENGINE)_s$(SIDE)_e$1_g$(G)_seed$(SEED)_a$2_w$3_$4_h$5_t$6_np$(NP)
+FIG7_RUNS := $(foreach f,stationary moving,$(call vibrate_run,$(FIG7_E),0.1,3000,$(f),2,0.5) \
+                                          $(call vibrate_run,$(FIG7_E),11.5,22,$(f),2,2))
+fig7: $(FIGURES)/fig7.png
+$(FIGURES)/fig7.png: scripts/fig7.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(FIG7_RUNS)) \
+                     $(call inputs_stamp,fig7,$(FIG7_RUNS))
+	$(PY) scripts/fig7.py $(FIGURES)/fig7 $(FIG7_RUNS)
+
+# Gamma = A omega^2 / g along two paths: omega fixed at the paper's 50 with A
+# rising, and A fixed at the paper's 0.1 D with omega rising (to omega above
+# the collision rate); both floor models
+ONSET_GAMMA       := 0.5 1 2 4 8
+ONSET_GAMMA_HIGH  := 32 128
+ONSET_OMEGA       := 50
+ONSET_A_D         := 0.1
+D_OF_DECKS        := $(shell awk '$$1 == "variable" && $$2 == "D" {print $$4}' decks/common/disk_defaults.in)
+onset_A_D   = $(shell awk 'BEGIN {printf "%.4g", $1 * $(G) / ($(ONSET_OMEGA)^2 * $(D_OF_DECKS))}')
+onset_omega = $(shell awk 'BEGIN {printf "%.4g", sqrt($1 * $(G) / ($(ONSET_A_D) * $(D_OF_DECKS)))}')
+ONSET_RUNS := $(foreach f,moving stationary,\
+  $(foreach G_,$(ONSET_GAMMA),$(call vibrate_run,$(E),$(call onset_A_D,$(G_)),$(ONSET_OMEGA),$(f),1.5,1)) \
+  $(foreach G_,$(ONSET_GAMMA) $(ONSET_GAMMA_HIGH),$(call vibrate_run,$(E),$(ONSET_A_D),$(call onset_omega,$(G_)),$(f),1.5,1)))
+onset: $(FIGURES)/onset.png
+$(FIGURES)/onset.png: scripts/onset.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(ONSET_RUNS)) \
+                      $(call inputs_stamp,onset,$(ONSET_RUNS))
+	$(PY) scripts/onset.py $(FIGURES)/onset $(ONSET_OMEGA) $(ONSET_A_D) $(ONSET_RUNS)
+
+# ---- clogging: jamming probability against the hole, avalanches -------------
+# ensembles of disordered beds: each member settles its own polydisperse bed
+# (PD, drawn with the member's seed; LAMMPS only, whatever ENGINE) of CLOG_SIDE^2 disks
+# (about 12 layers, so that CLOG_SEEDS runs per hole and friction stay
+# affordable); a run "jams" if it stops before CLOG_N disks are out
+CLOG_SIDE   ?= 20
+CLOG_SEEDS  ?= 20
+CLOG_N      ?= 50
+CLOG_HOLES  ?= 2 3 4 5 6 7
+CLOG_MUS    ?= 0 0.5
+STIR_HOLE   ?= 3
+STIR_SEEDS  ?= 2
+STIR_MAX    ?= 12
+# primes above 10^5 (LIGGGHTS wants prime seeds), one per ensemble member
+primes = $(shell awk 'BEGIN {n = 0; for (p = 100003; n < $1; p += 2) {q = 1; \
+  for (d = 3; d * d <= p; d += 2) if (p % d == 0) {q = 0; break}; if (q) {printf "%d ", p; n++}}}')
+CLOG_PRIMES := $(call primes,$(CLOG_SEEDS))
+CLOG_ENGINE := lammps
+clog_run = $(RUNS)/clog/$(CLOG_ENGINE)_s$(CLOG_SIDE)_e$(E)_g$(G)_seed$3_a$1_mu$2_pd$(PD)_n$(CLOG_N)_np$(NP)
+stir_run = $(RUNS)/stir/$(CLOG_ENGINE)_s$(CLOG_SIDE)_e$(E)_g$(G)_seed$1_a$(STIR_HOLE)_mu$(MU)_pd$(PD)_k$(STIR_MAX)_np$(NP)
+CLOG_RUNS := $(foreach m,$(CLOG_MUS),$(foreach a,$(CLOG_HOLES),$(foreach j,$(CLOG_PRIMES),$(call clog_run,$(a),$(m),$(j)))))
+STIR_RUNS := $(foreach j,$(wordlist 1,$(STIR_SEEDS),$(CLOG_PRIMES)),$(call stir_run,$(j)))
+clogging: $(FIGURES)/clogging.png
+$(FIGURES)/clogging.png: scripts/clogging.py $(wildcard analysis/*.py) \
+                         $(addsuffix /done.json,$(CLOG_RUNS) $(STIR_RUNS)) \
+                         $(call inputs_stamp,clogging,$(CLOG_RUNS) -- $(STIR_RUNS))
+	$(PY) scripts/clogging.py $(FIGURES)/clogging $(CLOG_N) $(CLOG_RUNS) -- $(STIR_RUNS)
+
+# ---- speed against accuracy, and where the method breaks ---------------------
+# sweeps of stiffness and dt/tc over the scenes (runs/sweep/..., reused when
+# finished; their names do not spell the decks' contents, so delete
+# $(RUNS)/sweep after changing a deck)
+speed-accuracy: $(FIGURES)/speed_accuracy.png
+$(FIGURES)/speed_accuracy.png: scripts/speed_accuracy.py scripts/sweep_runs.py $(wildcard analysis/*.py) \
+    $(DECKS_COMMON) decks/collision.in decks/settle.in decks/hopper.in decks/vibrate.in | $(VENV_OK) $(LIGGGHTS_OK)
+	$(PY) scripts/speed_accuracy.py $(FIGURES)/speed_accuracy $(RUNS)/sweep --jobs 2 --np 1
+
+stability-map: $(FIGURES)/stability_map.png
+$(FIGURES)/stability_map.png: scripts/stability_map.py scripts/sweep_runs.py $(wildcard analysis/*.py) \
+    $(DECKS_COMMON) decks/settle.in decks/collision.in | $(VENV_OK) $(LIGGGHTS_OK)
+	$(PY) scripts/stability_map.py $(FIGURES)/stability_map $(RUNS)/sweep --jobs 2 --np 1
+
+# ---- the 2D Beverloo law (issue 9): constant-head silos, decks/silo.in ------
+BEV_N     ?= 20000#      disks per silo
+BEV_WIDTH ?= 80#         silo width [D] (>= 2.5 x the widest hole)
+BEV_HOLES ?= 5:1.75 7:1.1 10:0.75 14:0.6 20:0.55 30:0.55#  hole [D]:t_run [T]
+BEV_MU    ?= 0#          friction, disk-disk and disk-wall (0.5: frictional)
+BEV_SPC   ?= 10#         steps per contact (deck default 20)
+BEV_VF    ?= 1.5#        vmax_factor (the deck's default)
+BEV_SEEDS ?= $(SEED)#    one run per hole and seed (primes > 10000)
+
+# runs/beverloo/ENGINE_nN_wWIDTH_aA_tT_muMU_seedSEED_spcS_vfF_npNP: N disks
+# in a silo WIDTH D wide, hole A D, run for T, friction MU (disks and walls),
+# steps_per_contact S, vmax_factor F, on NP ranks
+$(RUNS)/beverloo/%/done.json: decks/silo.in $(DECKS_COMMON) | $(VENV_OK) $(LIGGGHTS_OK)
+	$(RUN) $< $(@D) --engine $(call field,1,$*) \
+	  --np $(patsubst np%,%,$(call field,10,$*)) \
+	  -v N $(patsubst n%,%,$(call field,2,$*)) -v width $(patsubst w%,%,$(call field,3,$*)) \
+	  -v a $(patsubst a%,%,$(call field,4,$*)) -v t_run $(patsubst t%,%,$(call field,5,$*)) \
+	  -v mu $(patsubst mu%,%,$(call field,6,$*)) -v mu_wall $(patsubst mu%,%,$(call field,6,$*)) \
+	  -v seed $(patsubst seed%,%,$(call field,7,$*)) \
+	  -v steps_per_contact $(patsubst spc%,%,$(call field,8,$*)) \
+	  -v vmax_factor $(patsubst vf%,%,$(call field,9,$*))
+
+bev_hole = $(word 1,$(subst :, ,$1))
+bev_time = $(word 2,$(subst :, ,$1))
+beverloo_run = $(RUNS)/beverloo/$(ENGINE)_n$(BEV_N)_w$(BEV_WIDTH)_a$(call bev_hole,$1)_t$(call bev_time,$1)_mu$(BEV_MU)_seed$2_spc$(BEV_SPC)_vf$(BEV_VF)_np$(NP)
+BEV_RUNS := $(foreach s,$(BEV_SEEDS),$(foreach h,$(BEV_HOLES),$(call beverloo_run,$h,$s)))
+
+beverloo: $(FIGURES)/beverloo.png
+$(FIGURES)/beverloo.png: scripts/beverloo.py $(wildcard analysis/*.py) \
+                         $(addsuffix /done.json,$(BEV_RUNS)) \
+                         $(call inputs_stamp,beverloo,$(BEV_RUNS))
+	$(PY) scripts/beverloo.py $(FIGURES)/beverloo $(BEV_RUNS)
+
+figures: contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging speed-accuracy stability-map
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
-bench-settle: | $(VENV_OK) $(LIGGGHTS_OK)
-	$(PY) scripts/bench_settle.py $(FIGURES)/bench_settle $(RUNS)/bench/settle \
+bench: | $(VENV_OK) $(LIGGGHTS_OK)
+	$(PY) scripts/bench.py $(FIGURES)/bench $(RUNS)/bench \
 	  side=$(SIDE) e=$(E) seed=$(SEED)
 
 # ---- tests -------------------------------------------------------------------

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .trajectory import Trajectory, TrajectoryError
+from .trajectory import Trajectory, TrajectoryError, read_text_dump
 
 PARKED = 2  # the type of a disk taken out of play
 
@@ -48,29 +48,11 @@ class Exits:
 def read_exit_log(path: str | Path) -> np.ndarray:
     """(K, 6) rows step, id, x, y, vx, vy of an exits.dump; checks that every
     frame is whole (a killed run's log ends mid-frame)."""
-    path = Path(path)
-    if not path.is_file():
-        raise TrajectoryError(f"{path}: missing exit log")
-    rows, lines = [], path.read_text().splitlines()
-    k = 0
-    while k < len(lines):
-        if lines[k] != "ITEM: TIMESTEP" or k + 9 > len(lines):
-            raise TrajectoryError(f"{path}: truncated or malformed exit log "
-                                  f"at line {k + 1}")
-        step = int(lines[k + 1])
-        n = int(lines[k + 3])
-        columns = lines[k + 8].split()[2:]
-        body = lines[k + 9:k + 9 + n]
-        if len(body) != n:
-            raise TrajectoryError(f"{path}: truncated exit log: frame at step "
-                                  f"{step} holds {len(body)} of {n} disks")
-        col = {name: i for i, name in enumerate(columns)}
-        for line in body:
-            v = line.split()
-            rows.append([step, int(v[col["id"]])] +
-                        [float(v[col[c]]) for c in ("x", "y", "vx", "vy")])
-        k += 9 + n
-    return np.array(rows, dtype=float).reshape(-1, 6)
+    log = read_text_dump(path, "exit log", allow_empty=True)
+    if len(log.frame) == 0:
+        return np.empty((0, 6))
+    return np.column_stack([log.steps[log.frame]] +
+                           [log[c] for c in ("id", "x", "y", "vx", "vy")]).astype(float)
 
 
 def exits_at_crossing(log: np.ndarray, dt: float, g: float,
@@ -80,7 +62,8 @@ def exits_at_crossing(log: np.ndarray, dt: float, g: float,
     A disk logged at (y < 0, vy < 0) crossed y = 0 a time s earlier, with
     y = vy s + g s^2 / 2, so s = (-vy - sqrt(vy^2 + 2 g y)) / g.
     With free_fall False (a cohesive liquid's jet is still bound to the
-    liquid above), the exits are taken as logged.
+    liquid above; a tapped silo, whose gravity changes during each tap), the
+    exits are taken as logged, within exit_every steps of the crossing.
     """
     step, ids, x, y, vx, vy = log.T
     if np.any(y >= 0):
@@ -277,7 +260,7 @@ def load(rundir: str | Path) -> HopperRun:
     """Read a finished hopper run and check that no disk was lost or logged
     twice (raises AssertionError otherwise)."""
     from . import contact
-    from .trajectory import load_run, read_printed
+    from .trajectory import load_run, read_printed, read_printed_lines
 
     record, traj = load_run(rundir)
     try:
@@ -286,9 +269,10 @@ def load(rundir: str | Path) -> HopperRun:
         model = read_printed(rundir, "FLUID MODEL")
     scene = read_printed(rundir, "HOPPER PARAMETERS")
     result = read_printed(rundir, "HOPPER RESULT")
+    tapped = bool(read_printed_lines(rundir, "HOPPER JAM"))
     exits = exits_at_crossing(read_exit_log(Path(rundir) / "exits.dump"),
                               model["dt"], model["g"],
-                              free_fall=bool(model.get("free_fall", 1)))
+                              free_fall=bool(model.get("free_fall", 1)) and not tapped)
     out = check_conservation(traj, exits)
     if int(result["n_out"]) != len(exits):
         raise AssertionError(f"{rundir}: the deck counted {result['n_out']} "

@@ -23,7 +23,10 @@ def read_columns(path: str | Path, n_columns: int) -> np.ndarray:
     path = Path(path)
     if not path.is_file():
         raise TrajectoryError(f"{path}: missing file")
-    data = np.loadtxt(path, comments="#", ndmin=2)
+    try:
+        data = np.loadtxt(path, comments="#", ndmin=2)
+    except ValueError as err:  # a ragged last line: the writer was cut off
+        raise TrajectoryError(f"{path}: unreadable table (truncated?): {err}") from err
     if data.size == 0:
         raise TrajectoryError(f"{path}: empty file")
     if data.shape[1] != n_columns:

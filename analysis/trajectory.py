@@ -131,14 +131,95 @@ def load_run(rundir: str | Path) -> tuple[dict, Trajectory]:
     return record, read_dump(Path(rundir) / "traj.dump")
 
 
-def read_printed(rundir: str | Path, tag: str) -> dict[str, float]:
-    """The numbers a deck printed as one line "TAG: name value name value"
-    (screen.log), e.g. the derived contact model or a scene's parameters."""
+def read_printed_lines(rundir: str | Path, tag: str) -> list[str]:
+    """What a deck printed after "TAG:", one string per such line of
+    screen.log, in order (none: an empty list)."""
     screen = Path(rundir) / "screen.log"
     if not screen.is_file():
         raise TrajectoryError(f"{screen}: missing engine output")
-    for line in screen.read_text(errors="replace").splitlines():
-        if line.startswith(f"{tag}:"):
-            words = line.split(":", 1)[1].split()
-            return {k: float(v) for k, v in zip(words[::2], words[1::2])}
-    raise TrajectoryError(f"{screen}: no {tag} line")
+    return [line.split(":", 1)[1].strip()
+            for line in screen.read_text(errors="replace").splitlines()
+            if line.startswith(f"{tag}:")]
+
+
+def read_printed_text(rundir: str | Path, tag: str) -> str:
+    """What a deck printed after "TAG:" on the first such line of screen.log."""
+    lines = read_printed_lines(rundir, tag)
+    if not lines:
+        raise TrajectoryError(f"{Path(rundir) / 'screen.log'}: no {tag} line")
+    return lines[0]
+
+
+def _numbers(text: str) -> dict[str, float]:
+    words = text.split()
+    return {k: float(v) for k, v in zip(words[::2], words[1::2])}
+
+
+def read_printed(rundir: str | Path, tag: str) -> dict[str, float]:
+    """The numbers a deck printed as one line "TAG: name value name value"
+    (screen.log), e.g. the derived contact model or a scene's parameters."""
+    return _numbers(read_printed_text(rundir, tag))
+
+
+def read_printed_all(rundir: str | Path, tag: str) -> list[dict[str, float]]:
+    """Every "TAG: name value ..." line of screen.log, as numbers, in order."""
+    return [_numbers(text) for text in read_printed_lines(rundir, tag)]
+
+
+@dataclass(frozen=True)
+class TextDump:
+    """Every row of every frame of a text dump whose frames may hold
+    different numbers of atoms (exit logs, dumps of a window): `frame` is
+    each row's frame index; steps: (F,) the frames' steps; columns: (K,)
+    arrays by the dump's column names (id, x, y, vx, vy, ...)."""
+
+    steps: np.ndarray
+    frame: np.ndarray
+    columns: dict
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.steps)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+
+def read_text_dump(path: str | Path, what: str = "dump",
+                   allow_empty: bool = False) -> TextDump:
+    """Read a LAMMPS-style text dump frame by frame; a frame cut off by a
+    killed run, or columns that change between frames, are refused with a
+    TrajectoryError naming `what`. An empty file is an error unless
+    allow_empty (an exit log of a run with no exit)."""
+    path = Path(path)
+    if not path.is_file():
+        raise TrajectoryError(f"{path}: missing {what}")
+    lines = path.read_text().splitlines()
+    steps, counts, body, names = [], [], [], None
+    k = 0
+    while k < len(lines):
+        if lines[k] != "ITEM: TIMESTEP" or k + 9 > len(lines):
+            raise TrajectoryError(f"{path}: truncated or malformed {what} at "
+                                  f"line {k + 1}")
+        n = int(lines[k + 3])
+        cols = lines[k + 8].split()[2:]
+        if names is None:
+            names = cols
+        elif cols != names:
+            raise TrajectoryError(f"{path}: columns change at line {k + 9}")
+        rows = lines[k + 9:k + 9 + n]
+        if len(rows) != n:
+            raise TrajectoryError(f"{path}: truncated {what}: the frame at step "
+                                  f"{lines[k + 1]} holds {len(rows)} of {n} rows")
+        steps.append(int(lines[k + 1]))
+        counts.append(n)
+        body.extend(rows)
+        k += 9 + n
+    if names is None and not allow_empty:
+        raise TrajectoryError(f"{path}: empty {what}")
+    names = names or []
+    table = np.loadtxt(body, ndmin=2) if body else np.empty((0, len(names)))
+    frame = np.repeat(np.arange(len(steps)), counts)
+    return TextDump(np.array(steps, dtype=int), frame,
+                    {c: table[:, i] for i, c in enumerate(names)})
+

@@ -1,14 +1,29 @@
 """Observables of a vibrated bed (decks/vibrate.in).
 
-The deck writes vibrate.txt (t, floor height y_w, kinetic energy per disk,
-centre-of-mass height) every frame beside its trajectory. Lengths in L,
-times in tau, energies in kT.
+The deck writes vibrate.txt every frame beside its trajectory: t, the
+floor's height y_w and velocity, kinetic energy per disk, centre-of-mass
+height and contacts per disk. Lengths in L, times in tau, energies in kT
+(m = 1), temperatures as kT = (m/2) <|v - u|^2> per disk (two degrees of
+freedom, u the local mean velocity).
 """
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
 from . import surface
+from .settling import read_columns
+from .structure import close_packing_density
+
+RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts")
+
+
+def read_record(path: str | Path) -> dict[str, np.ndarray]:
+    """vibrate.txt as columns named RECORD_COLUMNS; a clear error when the
+    file is missing, empty or truncated."""
+    data = read_columns(path, len(RECORD_COLUMNS))
+    return {name: data[:, i] for i, name in enumerate(RECORD_COLUMNS)}
 
 
 def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
@@ -27,20 +42,109 @@ def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
 
 
 def floor_height(t: np.ndarray, A: float, omega: float) -> np.ndarray:
-    """y_w(t) = A (1 - cos omega t) [L], decks/common/floor_motion.in."""
+    """The moving floor's height y_w(t) = A (1 - cos omega t) [L]
+    (decks/common/floor_motion.in)."""
     return A * (1.0 - np.cos(omega * t))
 
 
-def summary(traj, model: dict, scene: dict, t_from: float) -> dict:
-    """Expansion of the bed and of its centre of mass above the floor,
-    averaged over t >= t_from, from a vibrate.in trajectory."""
-    D, L = model["D"], scene["L"]
+def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:
+    """Edges of horizontal slabs bin_D diameters thick from 0 up to (at
+    least) height [L]."""
+    thick = bin_D * D
+    return thick * np.arange(int(np.ceil(height / thick - 1e-9)) + 1)
+
+
+def granular_temperature(y: np.ndarray, vel: np.ndarray, edges: np.ndarray,
+                         m: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Per slab of heights y (above the floor, [L]) between edges: the
+    number of disks and kT = (m/2) <|v - u|^2>, u the slab's mean velocity
+    [L/T], so that the bed's motion with the floor is not counted as heat.
+    Slabs with fewer than two disks get nan."""
+    slab = np.digitize(y, edges) - 1
+    n_slabs = len(edges) - 1
+    count = np.bincount(slab[(slab >= 0) & (slab < n_slabs)], minlength=n_slabs)
+    temp = np.full(n_slabs, np.nan)
+    for k in np.flatnonzero(count >= 2):
+        v = vel[slab == k]
+        temp[k] = 0.5 * m * np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=1))
+    return count, temp
+
+
+def bed_temperature(y: np.ndarray, vel: np.ndarray, edges: np.ndarray,
+                    m: float = 1.0) -> float:
+    """The bed's kT: the slab temperatures weighted by their disks."""
+    count, temp = granular_temperature(y, vel, edges, m)
+    ok = count >= 2
+    return float(np.sum(count[ok] * temp[ok]) / max(np.sum(count[ok]), 1))
+
+
+def profiles(traj, floor_y: np.ndarray, frames: np.ndarray, D: float,
+             width: float, height: float, m: float = 1.0,
+             bin_D: float = 2.0) -> dict:
+    """Time-averaged profiles above the floor over the given frames:
+    number density n / n_c and kT per slab of bin_D diameters. Returns
+    {"y": slab centres [L], "density", "temperature"}."""
+    edges = height_bins(height, D, bin_D)
+    counts, temps = [], []
+    for f in frames:
+        c, T = granular_temperature(traj.pos[f, :, 1] - floor_y[f], traj.vel[f], edges, m)
+        counts.append(c)
+        temps.append(np.where(c >= 2, c * np.nan_to_num(T), 0.0))
+    counts, temps = np.array(counts), np.array(temps)
+    total = counts.sum(axis=0)
+    density = total / len(frames) / (width * np.diff(edges)) / close_packing_density(D)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        temperature = np.where(total > 0, temps.sum(axis=0) / total, np.nan)
+    return {"y": 0.5 * (edges[1:] + edges[:-1]), "density": density,
+            "temperature": temperature}
+
+
+def collision_rate(contacts_per_disk: np.ndarray, tc: float) -> np.ndarray:
+    """Collisions per disk per unit time [1/T] from the mean number of
+    disk-disk contacts a disk has: a binary collision keeps a disk in
+    contact for tc, so the fraction of time in contact, z, equals rate * tc.
+    Enduring contacts count as collisions too, so in a bed at rest this is
+    an upper bound, not a rate."""
+    return np.asarray(contacts_per_disk) / tc
+
+
+def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
+            m: float = 1.0) -> dict:
+    """A vibrate.in run: time series of bed height, centre-of-mass height
+    (both above the floor), temperature and collision rate, and their
+    means over t >= t_from (the expansions relative to t = 0)."""
+    D, L, H = model["D"], scene["L"], scene["H"]
     t = (traj.steps - traj.steps[0]) * model["dt"]
-    y_w = floor_height(t, scene["A"], scene["omega"])
-    h = np.array([bed_height(p, D, L, yw, L) for p, yw in zip(traj.pos, y_w)])
+    y_w = np.interp(t, record["t"], record["floor_y"])
+    h = np.array([bed_height(p, D, L, yw, H) for p, yw in zip(traj.pos, y_w)])
     com = traj.pos[:, :, 1].mean(axis=1) - y_w
+    edges = height_bins(H, D)
+    temp = np.array([bed_temperature(p[:, 1] - yw, v, edges, m)
+                     for p, v, yw in zip(traj.pos, traj.vel, y_w)])
+    rate = collision_rate(record["contacts"], model["tc_dd"])
     late = t >= t_from
+    late_rec = record["t"] >= t_from
+    rate_late = float(rate[late_rec].mean())
     return {"t": t, "floor_y": y_w, "bed_height": h, "com_height": com,
+            "temperature": temp, "record_t": record["t"], "collision_rate": rate,
             "expansion": expansion(t, h, t_from),
             "com_expansion": float(com[late].mean() / com[0] - 1.0),
+            "T_initial": float(temp[0]), "T_final": float(temp[late].mean()),
+            "collision_rate_mean": rate_late,
+            # no contact in any late frame: no measured rate, tau_c unbounded
+            "omega_tau_c": float(scene["omega"] / rate_late) if rate_late > 0 else float("inf"),
             "Gamma": scene["Gamma"]}
+
+
+def load(rundir: str | Path, t_from_fraction: float = 0.5, m: float = 1.0):
+    """(summary, trajectory, model, scene) of a vibrate.in run directory;
+    the means are taken over the last 1 - t_from_fraction of the run."""
+    from . import trajectory
+    rundir = Path(rundir)
+    _, traj = trajectory.load_run(rundir)
+    model = trajectory.read_printed(rundir, "CONTACT MODEL")
+    scene = trajectory.read_printed(rundir, "VIBRATE PARAMETERS")
+    scene["floor"] = trajectory.read_printed_text(rundir, "VIBRATE FLOOR")
+    record = read_record(rundir / "vibrate.txt")
+    s = summary(traj, record, model, scene, t_from_fraction * scene["t_run"], m)
+    return s, traj, model, scene

@@ -1,15 +1,17 @@
 """Figure `fig3` (paper figs 1b and 3): the free surface during discharge.
 
-    python scripts/fig3.py FIGURES/fig3 LATTICE_RUN [FRICTION_BED_RUN]
+    python scripts/fig3.py FIGURES/fig3 LATTICE_RUN [FRICTION_BED_RUN [DISORDERED_RUN]]
 
 Each RUN is a decks/hopper.in run (with friction, so that a pile remains).
 For each: the free surface h(x) at a sequence of times, the dip's tip
 angles fitted on both flanks, the residual pile's angle of repose, and the
 boundary between the flowing and the resting disks while the bed drains.
 LATTICE_RUN starts from the triangular packing of decks/settle.in;
-FRICTION_BED_RUN from a bed settled with friction, which crystallizes less
-(56% of its disks crystalline against 88%): a first step towards telling
-the lattice's 60 degrees from a true angle of repose.
+FRICTION_BED_RUN from a bed settled with friction, which crystallizes less;
+DISORDERED_RUN from a bed of polydisperse disks (diameters within 15% of D),
+which cannot crystallize: it tells the lattice's 60 degrees from an angle
+that belongs to the grains. Each bed's crystalline fraction at the opening
+of the hole is reported with it.
 """
 from __future__ import annotations
 
@@ -20,7 +22,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import hopper, structure, surface  # noqa: E402
+from analysis import hopper, settling, structure, surface  # noqa: E402
 from scripts import figio  # noqa: E402
 
 N_PROFILES = 7
@@ -52,7 +54,10 @@ def extract(run: hopper.HopperRun) -> dict:
     speed = ACTIVE_SPEED * np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
         run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L, speed, rows)
+    crystalline = settling.bed_summary(run.traj.pos[0], run.traj.radius[0], D, L)[
+        "crystalline_fraction"]
     return {"profiles": profiles, "tips": tips, "repose_angle_deg": repose,
+            "crystalline_fraction": crystalline,
             "active": {"t": float(run.t[k]), "rows": rows, "left": left, "right": right,
                        "angle_left": a_left, "angle_right": a_right},
             "disks_left": int(N - run.out[-1]), "N": N}
@@ -60,7 +65,8 @@ def extract(run: hopper.HopperRun) -> dict:
 
 def main(stem: str, rundirs: list[str]) -> None:
     runs = [hopper.load(d) for d in rundirs]
-    names = ["lattice bed", "bed settled with friction"][: len(runs)]
+    names = ["lattice bed", "bed settled with friction",
+             "polydisperse bed"][: len(runs)]
     results = [extract(r) for r in runs]
     fig, axes = plt.subplots(len(runs), 2, figsize=(13, 4.6 * len(runs)),
                              layout="constrained", squeeze=False)
@@ -79,7 +85,8 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax_p.set_aspect("equal")
         ax_p.set_xlabel("x / L")
         ax_p.set_ylabel("free surface h / L")
-        ax_p.set_title(f"{name}: surface profiles; final angle of repose "
+        ax_p.set_title(f"{name} ({100 * res['crystalline_fraction']:.0f}% crystalline): "
+                       f"surface profiles; final angle of repose "
                        f"{res['repose_angle_deg']:.0f} deg, {res['disks_left']} disks left",
                        fontsize=9)
         ax_p.legend(fontsize=6, loc="upper right")
@@ -113,7 +120,8 @@ def main(stem: str, rundirs: list[str]) -> None:
         "runs": [{"name": n, "repose_angle_deg": r["repose_angle_deg"],
                   "active_boundary_angle_deg": [r["active"]["angle_left"],
                                                 r["active"]["angle_right"]],
-                  "tips": r["tips"], "disks_left": r["disks_left"]}
+                  "tips": r["tips"], "disks_left": r["disks_left"],
+                  "crystalline_fraction": r["crystalline_fraction"]}
                  for n, r in zip(names, results)],
         "engine": runs[0].record["engine"],
         "engine_version": runs[0].record["engine_version"],

@@ -113,3 +113,22 @@ def test_notebook_runs(settled_bed):
     out = run_notebook("settle.py", SETTLED_RUN=str(settled["dir"]),
                        ELASTIC_RUN=str(elastic["dir"]))
     assert "ordered layers: elastic" in out
+
+
+def test_polydisperse_disks_do_not_crystallize(settled_bed):
+    """Diameters spread uniformly over D (1 -+ 0.15) (decks/common/disks.in,
+    LAMMPS) frustrate the triangular packing: on the small bed (144 disks)
+    the crystalline fraction is less than half the monodisperse bed's
+    (measured on 900 disks: 26% against 88%, with 1 ordered layer
+    against 28), and the diameters span the stated range."""
+    small = {"side": 12, "L": 0.4}
+    mono = summarize(settled_bed("lammps", **small))
+    poly_dir = settled_bed("lammps", dispersity=0.15, dispersity_seed=7, **small)
+    poly = summarize(poly_dir)
+    _, traj = trajectory.load_run(poly_dir)
+    d = 2 * traj.radius[-1] / poly["model"]["D"]
+    assert d.min() >= 0.85 - 1e-9 and d.max() <= 1.15 + 1e-9
+    assert d.max() - d.min() > 0.25  # the draw fills the range
+    assert poly["result"]["settled"] == 1
+    assert (poly["bed"]["crystalline_fraction"]
+            < 0.5 * mono["bed"]["crystalline_fraction"])

@@ -1,44 +1,54 @@
-"""The vibrated floor (groundwork of the vibration scene): both engines move
-it as y_w = A (1 - cos omega t) and impart its velocity to a contact."""
+"""The vibration scene: both engines move the floor as y_w = A (1 - cos
+omega t) and impart its velocity to a contact, the paper's stationary floor
+passes on the same momentum, and a bed on it expands only above Gamma = 1."""
 import numpy as np
 import pytest
 
-from analysis import trajectory
-from conftest import ENGINES
+from analysis import trajectory, vibration
+from conftest import ENGINES, run_notebook
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_rising_floor_imparts_its_velocity(run_deck, engine):
-    """A disk at rest, struck by the floor at its top speed A omega, leaves
-    at (1 + e) A omega, within the 0.5% of a single soft collision
-    (tests/test_contact.py)."""
-    rundir = run_deck("floor_kick.in", engine, A_D=0.5, omega=200.0)
+@pytest.mark.parametrize("floor, v_in, phase", [
+    ("moving", 0.0, 0.25), ("moving", 2.0, 0.25),
+    ("stationary", 2.0, 0.25), ("stationary", 8.0, 0.25),
+    ("stationary", 8.0, 0.75), ("stationary", 2.0, 0.75)])
+def test_floor_imparts_its_velocity(run_deck, engine, floor, v_in, phase):
+    """A disk falling at v_in meets the floor when its velocity is
+    v_w = A omega sin(2 pi phase) and leaves at e v_in + (1 + e) v_w, within
+    the 0.5% of a single soft collision (tests/test_contact.py; measured
+    within 0.15% of the larger term): on the moving floor and on the paper's stationary one,
+    which does not move but passes on the same momentum. When that would
+    send the disk down (v_in = 2 against a floor receding at 3), the
+    stationary floor only stops it."""
+    rundir = run_deck("floor_kick.in", engine, A_D=0.5, omega=200.0, floor=floor,
+                      v_in=v_in, phase=phase)
     _, traj = trajectory.load_run(rundir)
     kick = trajectory.read_printed(rundir, "FLOOR KICK")
     model = trajectory.read_printed(rundir, "CONTACT MODEL")
     assert kick["v_top"] == pytest.approx(0.5 * 0.03 * 200.0)
     v = traj.vel[-1, 0]
     assert v[0] == pytest.approx(0.0, abs=1e-9)
-    assert v[1] == pytest.approx((1 + model["e"]) * kick["v_top"], rel=5e-3)
+    bounce, push = model["e"] * v_in, (1 + model["e"]) * kick["v_wall"]
+    # 0.5% of the two contributions' sizes (where they nearly cancel, a
+    # tolerance relative to their sum would be meaningless)
+    assert v[1] == pytest.approx(max(bounce + push, 0.0), abs=5e-3 * (bounce + abs(push)))
 
 
 @pytest.fixture(scope="module")
 def vibrated(shared_run, settled_bed):
-    """vibrated(engine, A_D, omega) -> (summary, trajectory), run once."""
-    from analysis import vibration
+    """vibrated(engine, A_D, omega, floor, t_run, **variables) ->
+    (summary, trajectory, model, scene), each run once."""
     cache = {}
 
-    def _run(engine, A_D, omega=50.0, t_run=0.6):
-        key = (engine, A_D, omega, t_run)
+    def _run(engine, A_D, omega=50.0, floor="moving", t_run=0.6, **variables):
+        key = (engine, A_D, omega, floor, t_run, tuple(sorted(variables.items())))
         if key not in cache:
             bed = settled_bed(engine)
             rundir = shared_run("vibrate.in", engine, requires=[bed],
                                 bed=bed / "bed.data", A_D=A_D, omega=omega,
-                                t_run=t_run)
-            _, traj = trajectory.load_run(rundir)
-            model = trajectory.read_printed(rundir, "CONTACT MODEL")
-            scene = trajectory.read_printed(rundir, "VIBRATE PARAMETERS")
-            cache[key] = (vibration.summary(traj, model, scene, 0.5 * t_run), traj, scene)
+                                floor=floor, t_run=t_run, **variables)
+            cache[key] = vibration.load(rundir)
         return cache[key]
     return _run
 
@@ -46,26 +56,114 @@ def vibrated(shared_run, settled_bed):
 def test_below_gamma_one_the_bed_rides_the_floor(vibrated):
     """Gamma = A omega^2 / g = 0.5 (omega = 50, the paper's): no expansion
     beyond 1%, and the centre of mass keeps its height above the floor."""
-    s, traj, scene = vibrated("lammps", 0.27)
+    s, traj, model, scene = vibrated("lammps", 0.27)
     assert s["Gamma"] == pytest.approx(0.506, rel=0.01)
     assert abs(s["expansion"]) < 0.01
     assert abs(s["com_expansion"]) < 0.005
 
 
 def test_above_gamma_one_the_bed_expands(vibrated):
-    """Gamma = 3: the bed fluidizes and expands (measured 15%; the paper
-    reports about 15% for its runs); no disk leaves the box."""
-    s, traj, scene = vibrated("lammps", 1.6)
+    """Gamma = 3: the bed fluidizes and expands (measured 23%, the centre of
+    mass 39%; the paper reports about 15% for its runs); no disk leaves the
+    box."""
+    s, traj, model, scene = vibrated("lammps", 1.6)
     assert s["Gamma"] == pytest.approx(3.0, rel=0.01)
     assert s["expansion"] > 0.05
     assert s["com_expansion"] > 0.05
     x, y = traj.pos[:, :, 0], traj.pos[:, :, 1]
     assert x.min() > 0 and x.max() < scene["L"]
-    assert y.max() < scene["L"] and np.all(y.min(axis=1) > s["floor_y"])
+    assert y.max() < scene["H"] and np.all(y.min(axis=1) > s["floor_y"])
 
 
 def test_engines_agree_on_the_expansion(vibrated):
-    """Gamma = 3 on both engines: expansions within 3 points (measured 1)."""
+    """Gamma = 3 on both engines: expansions within 3 points (measured
+    22.7% and 23.5%; the spread over seeds is larger, about a fifth of the
+    expansion (figures/speed_accuracy.json), but each engine's run is
+    deterministic)."""
     lmp = vibrated("lammps", 1.6)[0]["expansion"]
     lig = vibrated("liggghts", 1.6)[0]["expansion"]
     assert abs(lmp - lig) < 0.03, (lmp, lig)
+
+
+def test_engines_agree_on_the_collision_rate(vibrated):
+    """Gamma = 3: the collision rate per disk from the contacts (z / tc) on
+    both engines agrees within 20% (measured 1142 and 969 per tau; LIGGGHTS
+    counts overlaps with contact/atom/gran, its plain contact/atom would
+    add the skin)."""
+    lmp = vibrated("lammps", 1.6)[0]["collision_rate_mean"]
+    lig = vibrated("liggghts", 1.6)[0]["collision_rate_mean"]
+    assert lig == pytest.approx(lmp, rel=0.2)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_highest_omega_keeps_overlaps_and_disks(vibrated, engine):
+    """The paper's fastest floor, omega = 3000 with A = 0.1 D (Gamma = 675,
+    top speed 9): the stiffness derived from that speed keeps every
+    overlap, sampled every step, below the tolerance of 1% of D (measured
+    0.66% on LAMMPS, 0.57% on LIGGGHTS; 1.3-1.5% before decks/vibrate.in
+    doubled the floor's term for the squeeze of the bottom disk), and
+    every disk stays in the box."""
+    s, traj, model, scene = vibrated(engine, 0.1, 3000.0, t_run=0.05, overlap_every=1)
+    assert s["Gamma"] == pytest.approx(675.0, rel=0.01)
+    overlap = np.loadtxt(traj.path.parent / "overlap.txt", ndmin=2)
+    assert len(overlap) > 0.9 * 0.05 / model["dt"]
+    assert overlap[:, 1].max() < 0.01 * model["D"]
+    assert overlap[:, 2].max() < 0.01 * model["D"]
+    assert traj.pos.shape[1] == 900
+    x, y = traj.pos[:, :, 0], traj.pos[:, :, 1]
+    assert x.min() > 0 and x.max() < scene["L"]
+    assert y.max() < scene["H"] and np.all(y.min(axis=1) > s["floor_y"] - 0.01 * model["D"])
+
+
+# ---- the analysis on synthetic beds ------------------------------------------
+
+def test_temperature_ignores_the_bed_moving_as_a_whole():
+    """Disks moving together with the floor have no granular temperature;
+    adding velocity fluctuations of known variance s^2 per component gives
+    kT = m s^2 (two components, m/2 each), per slab."""
+    rng = np.random.default_rng(1)
+    y = rng.uniform(0.0, 0.4, 20000)
+    edges = vibration.height_bins(0.4, 0.03)
+    rigid = np.tile([0.3, -1.2], (len(y), 1))
+    count, temp = vibration.granular_temperature(y, rigid, edges)
+    assert count.sum() == len(y)
+    assert np.allclose(temp, 0.0)
+    noisy = rigid + rng.normal(0.0, 0.5, rigid.shape)
+    _, temp = vibration.granular_temperature(y, noisy, edges, m=2.0)
+    assert np.allclose(temp, 2.0 * 0.25, rtol=0.1)
+    assert vibration.bed_temperature(y, noisy, edges, m=2.0) == pytest.approx(0.5, rel=0.03)
+
+
+def test_density_profile_of_a_triangular_packing():
+    """A triangular packing of 10 rows fills its slabs at close packing,
+    n / n_c = 1 within 5%, and the slabs above it are empty."""
+    from types import SimpleNamespace
+    D, width = 0.03, 0.9
+    rows = [(i * D + 0.5 * D * (j % 2) + 0.25 * D, 0.5 * D + j * D * np.sqrt(3) / 2)
+            for j in range(10) for i in range(30)]
+    pos = np.array(rows)[None]
+    traj = SimpleNamespace(pos=pos, vel=np.zeros_like(pos))
+    top = 10 * D * np.sqrt(3) / 2
+    prof = vibration.profiles(traj, np.zeros(1), np.array([0]), D, width, 1.5 * top,
+                              bin_D=np.sqrt(3) / 2)
+    inside = prof["y"] < top - D
+    assert np.allclose(prof["density"][inside], 1.0, atol=0.05)
+    assert np.all(prof["density"][prof["y"] > top + D] == 0.0)
+
+
+def test_truncated_record_is_refused(tmp_path):
+    """A vibrate.txt cut short (a line with missing columns) is refused."""
+    from analysis.trajectory import TrajectoryError
+    f = tmp_path / "vibrate.txt"
+    f.write_text("# t floor_y floor_vy ke_per_disk y_cm contacts_per_disk\n"
+                 "0 0 0 0 0.3 4\n0.01 0.001 0.1\n")
+    with pytest.raises(TrajectoryError, match="truncated"):
+        vibration.read_record(f)
+
+
+def test_notebook_runs_on_a_fluidized_bed(vibrated):
+    """notebooks/vibration.py reads the Gamma = 3 run and its profiles hold
+    every disk."""
+    s, traj, model, scene = vibrated("lammps", 1.6)
+    out = run_notebook("vibration.py", VIBRATE_RUN=str(traj.path.parent))
+    assert "disks in the averaged profile: 900.0 of 900" in out

@@ -1,0 +1,83 @@
+"""Clogging of a small hole: jamming probability and avalanche sizes.
+
+A discharge run (decks/hopper.in) ends with a line
+HOPPER RESULT: ended CODE t T n_out N n_in M, CODE 0 (t_max), 1 (emptied),
+2 (jammed: the flow stopped), 3 (n_stop disks out); with stirring, each jam
+before the last is a line HOPPER JAM: t T n_out N, and the silo is tapped.
+Sizes are numbers of disks; times in tau.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import trajectory
+
+T_MAX, EMPTIED, JAMMED, N_STOP = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One discharge run: jammed (the flow stopped for good), the disks out
+    at its end, the time it ended, and the disks out at each jam before
+    the last (stirred runs)."""
+
+    jammed: bool
+    n_out: int
+    t: float
+    jams: tuple[int, ...]
+
+
+def read_outcome(rundir: str | Path) -> Outcome:
+    """The outcome of a finished decks/hopper.in run."""
+    trajectory.read_run(rundir)  # refuses an unfinished run
+    result = trajectory.read_printed(rundir, "HOPPER RESULT")
+    jams = tuple(int(j["n_out"]) for j in trajectory.read_printed_all(rundir, "HOPPER JAM"))
+    return Outcome(int(result["ended"]) == JAMMED, int(result["n_out"]), result["t"], jams)
+
+
+def jammed_before(outcomes: list[Outcome], n_limit: int) -> np.ndarray:
+    """Per run: did it jam before n_limit disks were out? A run that ran
+    out of time (t_max) first counts as not jammed."""
+    return np.array([o.jammed and o.n_out < n_limit for o in outcomes])
+
+
+def wilson_interval(k: int, n: int, z: float = 1.0) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion k/n at z standard
+    deviations (z = 1: about 68%); sensible at k = 0 and k = n too."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    # exact ends at k = 0 and k = n, where rounding would leave p outside
+    lo = 0.0 if k == 0 else float(centre - half)
+    hi = 1.0 if k == n else float(centre + half)
+    return (lo, hi)
+
+
+def avalanche_sizes(outcome: Outcome) -> np.ndarray:
+    """Disks out between consecutive jams of a stirred run: from the hole's
+    opening to the first jam, then between one tap and the next jam. The
+    last stretch counts only if it ended in a jam (a run that emptied or
+    ran out of time has no complete last avalanche)."""
+    marks = list(outcome.jams) + ([outcome.n_out] if outcome.jammed else [])
+    return np.diff([0] + marks)
+
+
+def mean_size(sizes: np.ndarray) -> tuple[float, float]:
+    """Mean avalanche size and its standard error [disks]."""
+    sizes = np.asarray(sizes, dtype=float)
+    if len(sizes) < 2:
+        raise ValueError("need at least two avalanches")
+    return float(sizes.mean()), float(sizes.std(ddof=1) / np.sqrt(len(sizes)))
+
+
+def survival(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(s, P(size >= s)) at each observed size, sorted: the empirical
+    complementary distribution. An exponential distribution, the usual
+    finding for silo avalanches, is a straight line on a log scale."""
+    s = np.sort(np.asarray(sizes))
+    return s, 1.0 - np.arange(len(s)) / len(s)

@@ -1,0 +1,72 @@
+"""The decks behind `make bench` (scripts/bench.py), checked for behaviour,
+never for speed.
+
+- decks/lammps/contact.in with lammps_pair = granular runs the frictionless
+  contact on pair granular (and wall/gran granular): the same physics as
+  the default gran/hooke, so the benchmark compares styles, not models.
+- decks/chute.in, the system of LAMMPS's bench/in.chute: 32,000 spheres
+  that all stay in the box, pulled down the chute (+x) by the tilted
+  gravity; the benchmark times only its last run command.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from analysis import collision, contact, trajectory
+from conftest import runner
+from scripts import bench
+
+COPIES = 16
+
+
+def restitutions(rundir, kind):
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    hits = collision.measure(traj, kind, COPIES, model["dt"])
+    return model, np.array([h.e for h in hits])
+
+
+@pytest.mark.parametrize("kind", ["pair", "wall"])
+def test_granular_gives_the_same_restitution(run_deck, kind):
+    """Every one of the 16 contact phases gives the same e (to 0.1%) on
+    pair granular as on gran/hooke, and the runs did use the two styles."""
+    runs = {style: run_deck("collision.in", "lammps", name=f"{kind}-{style}",
+                            kind=kind, v=5.0, vmax=15.0, copies=COPIES,
+                            lammps_pair=style)
+            for style in ("auto", "granular")}
+    model, e_hooke = restitutions(runs["auto"], kind)
+    _, e_granular = restitutions(runs["granular"], kind)
+    assert np.all(np.abs(e_granular / e_hooke - 1) < 1e-3), (e_hooke, e_granular)
+    assert abs(e_granular.mean() / model["e"] - 1) < 1e-3
+    if kind == "pair":  # the neighbour list names the pair style it serves
+        assert "pair gran/hooke," in (runs["auto"] / "screen.log").read_text()
+        assert "pair granular," in (runs["granular"] / "screen.log").read_text()
+
+
+def test_unknown_lammps_pair_is_refused(run_deck):
+    with pytest.raises(runner.RunError, match="Label"):
+        run_deck("collision.in", "lammps", lammps_pair="hertz")
+
+
+def test_chute_keeps_every_sphere(run_deck):
+    """A few steps on 1 rank: all 32,000 spheres remain, the flowing ones
+    accelerate down the chute at g sin(26 deg) (the bottom layer is frozen,
+    and the settle-in is not part of the measurement)."""
+    settle, steps = 5, 10
+    rundir = run_deck("chute.in", "lammps", steps=steps, settle_steps=settle)
+    result = trajectory.read_printed(rundir, "CHUTE RESULT")
+    assert result["atoms"] == 32000
+    assert result["flowing"] == 32000 - 40 * 20
+    assert [a for _, _, a in bench.loop_lines(rundir)] == [32000, 32000]
+    t = (settle + steps) * 1e-4
+    assert result["vx_flow"] == pytest.approx(math.sin(math.radians(26)) * t,
+                                              rel=0.01)
+    chute = next(c for c in bench.configurations({}, {}) if c.scene == "chute")
+    row = bench.measure(chute, rundir)
+    assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
+
+
+def test_chute_refuses_liggghts(run_deck):
+    with pytest.raises(runner.RunError, match="LAMMPS only"):
+        run_deck("chute.in", "liggghts", steps=1)

@@ -1,0 +1,268 @@
+"""The 2D Beverloo law (issue 9): the fits and error bars of
+analysis.beverloo on synthetic data with known answers, and a small
+constant-head silo (decks/silo.in) on both engines.
+
+Small silo (the tests'): 1000 disks in a silo 25 D wide, a 10 D hole,
+t_run = 0.6 T, overlaps sampled every step. What the tests state:
+  - the number of disks is N at every check and in every frame, every
+    exit is logged once and every row laid is overlap-free (peak disk-disk
+    and disk-wall overlap within the contact model's overlap_tol * D);
+  - the flow is steady over [0.2, 0.6] T: the rates of its two halves
+    agree within 3 standard errors (block errors) and within 20%;
+  - on 2 ranks (0.3 T) the bookkeeping holds and the rate is that of 1;
+  - LIGGGHTS runs the same deck (shorter: 0.25 T) with the same bookkeeping.
+"""
+import numpy as np
+import pytest
+
+from analysis import beverloo, trajectory
+from conftest import runner
+
+# ---- synthetic: the fits -----------------------------------------------------
+G, D = 40.0, 0.03
+N_B = 0.9 / (np.pi * (0.5 * D) ** 2)
+HOLES = np.array([5.0, 7.0, 10.0, 14.0, 19.0, 25.0, 30.0])
+
+
+def synthetic(rng, C=0.9, k=1.3, b=1.5, rel_noise=0.02):
+    W = beverloo.beverloo(HOLES, C, k, b, N_B, G, D)
+    err = rel_noise * W
+    return W + rng.normal(0.0, err), err
+
+
+@pytest.mark.parametrize("b_true", [1.5, 1.2])
+def test_free_fit_recovers_parameters(b_true):
+    """Over 200 noisy realisations (2% noise) the free fit is unbiased
+    (mean within 0.5 of the mean error of the truth, |bias| < 0.5 sigma)
+    and its error bars are honest: the pulls (fit - truth)/error have a
+    standard deviation between 0.75 and 1.3; each parameter is within
+    4 sigma in every realisation."""
+    rng = np.random.default_rng(7)
+    truth = {"C": 0.9, "k": 1.3, "exponent": b_true}
+    pulls = {p: [] for p in truth}
+    for _ in range(200):
+        W, err = synthetic(rng, b=b_true)
+        fit = beverloo.fit_beverloo(HOLES, W, err, N_B, G, D)
+        for p, true in truth.items():
+            pull = (fit[p] - true) / fit[f"{p}_err"]
+            assert abs(pull) < 4.0, (p, fit[p], fit[f"{p}_err"])
+            pulls[p].append(pull)
+    for p, values in pulls.items():
+        values = np.array(values)
+        assert abs(values.mean()) < 0.5, (p, values.mean())
+        assert 0.75 < values.std() < 1.3, (p, values.std())
+
+
+def test_fixed_exponent_fit():
+    """With the exponent fixed at 3/2, C and k are recovered (pulls as
+    above), the exponent is reported as 3/2 with zero error; data made
+    with exponent 1 fit badly at 3/2 (chi^2/dof > 5) and well with the
+    exponent free (< 4, exponent 1 within 4 sigma)."""
+    rng = np.random.default_rng(11)
+    pulls = {"C": [], "k": []}
+    for _ in range(200):
+        W, err = synthetic(rng)
+        fit = beverloo.fit_beverloo(HOLES, W, err, N_B, G, D, exponent=1.5)
+        assert fit["exponent"] == 1.5 and fit["exponent_err"] == 0.0
+        pulls["C"].append((fit["C"] - 0.9) / fit["C_err"])
+        pulls["k"].append((fit["k"] - 1.3) / fit["k_err"])
+    for p, values in pulls.items():
+        assert abs(np.mean(values)) < 0.5 and 0.75 < np.std(values) < 1.3, p
+    for _ in range(5):
+        W, err = synthetic(rng, b=1.0)
+        wrong = beverloo.fit_beverloo(HOLES, W, err, N_B, G, D, exponent=1.5)
+        right = beverloo.fit_beverloo(HOLES, W, err, N_B, G, D)
+        assert wrong["chi2_dof"] > 5 and right["chi2_dof"] < 4
+        assert right["exponent"] == pytest.approx(1.0, abs=4 * right["exponent_err"])
+
+
+def test_linearised_beverloo():
+    """W^(2/3) is a straight line in a under the 3/2 law: its slope and
+    intercept give C and k."""
+    W = beverloo.beverloo(HOLES, 0.8, 2.0, 1.5, N_B, G, D)
+    lin = beverloo.linearised(HOLES, W, 0.01 * W, N_B, G, D)
+    assert lin["C"] == pytest.approx(0.8, rel=1e-6)
+    assert lin["k"] == pytest.approx(2.0, rel=1e-6)
+
+
+# ---- synthetic: the block error ---------------------------------------------
+def poisson_exits(rng, rate, T):
+    return np.sort(rng.uniform(0.0, T, rng.poisson(rate * T)))
+
+
+def clumped_exits(rng, rate, T, mean_clump=4.0):
+    """Exits in clumps (geometric sizes, mean 4) at Poisson times: counts
+    fluctuate sqrt(E[s^2]/E[s]) ~ 2.6 times more than Poisson."""
+    times = poisson_exits(rng, rate / mean_clump, T)
+    sizes = rng.geometric(1.0 / mean_clump, len(times))
+    return np.sort(np.repeat(times, sizes) + rng.uniform(0, 1e-4, sizes.sum()))
+
+
+@pytest.mark.parametrize("kind", ["poisson", "clumped"])
+def test_block_error_matches_scatter(kind):
+    """Over 400 independent samples the mean block error is within 15% of
+    the standard deviation of the flow rates, for Poisson exits and for
+    clumped ones, where counting statistics (sqrt(n)/T) underestimate the
+    scatter by more than 40%; the mean rate is the true one."""
+    rng = np.random.default_rng(3)
+    rate, T = 800.0, 0.5
+    make = poisson_exits if kind == "poisson" else clumped_exits
+    W, errs, naive = [], [], []
+    for _ in range(400):
+        t = make(rng, rate, T)
+        w, e = beverloo.flow_rate(t, 0.0, T, n_blocks=10)
+        W.append(w)
+        errs.append(e)
+        naive.append(np.sqrt(len(t)) / T)
+    scatter = np.std(W, ddof=1)
+    assert np.mean(errs) == pytest.approx(scatter, rel=0.15)
+    assert np.mean(W) == pytest.approx(rate, rel=3 * scatter / rate / np.sqrt(400) + 1e-3)
+    if kind == "clumped":
+        assert np.mean(naive) < 0.6 * scatter
+
+
+def test_pooled_rate_and_halves():
+    """Pooled over runs, W is all exits over all time and its error
+    shrinks as 1/sqrt(runs); halves of a steady flow agree, a flow that
+    doubles halfway does not."""
+    rng = np.random.default_rng(5)
+    runs = [poisson_exits(rng, 500.0, 1.0) for _ in range(4)]
+    pooled = beverloo.pooled_flow_rate(runs, [(0.0, 1.0)] * 4)
+    assert pooled["W"] == pytest.approx(sum(len(t) for t in runs) / 4.0)
+    one = beverloo.flow_rate(runs[0], 0.0, 1.0)[1]
+    assert pooled["W_err"] == pytest.approx(one / 2.0, rel=0.5)
+    steady = beverloo.halves(runs[0], 0.0, 1.0)
+    assert abs(steady["diff"]) < 4 * steady["diff_err"]
+    ramp = np.concatenate([poisson_exits(rng, 500.0, 0.5),
+                           0.5 + poisson_exits(rng, 1000.0, 0.5)])
+    change = beverloo.halves(ramp, 0.0, 1.0)
+    assert change["diff"] > 4 * change["diff_err"]
+
+
+# ---- synthetic: the outlet profiles -------------------------------------------
+def test_packing_profile_of_a_row():
+    """A row of disks on y = 0, centres s apart, covers D/s of the line;
+    the same row lifted by y covers 2 sqrt(R^2 - y^2)/s."""
+    R, s = 0.5 * D, 1.25 * D
+    x = np.arange(0.0, 200 * s, s)
+    bins = np.linspace(20 * s, 180 * s, 9)
+    assert np.allclose(beverloo.packing_profile(x, 0 * x, R, 1, bins), D / s, rtol=1e-9)
+    y = 0.6 * R
+    phi = beverloo.packing_profile(x, y + 0 * x, R, 1, bins)
+    assert np.allclose(phi, 2 * np.sqrt(R ** 2 - y ** 2) / s, rtol=1e-9)
+
+
+def test_velocity_profile_and_scaling():
+    """v0 of v0 sqrt(1 - xi^2) is recovered from noisy disks, and the power
+    law of v0 against A finds the exponent 1/2 of sqrt(g A)."""
+    rng = np.random.default_rng(9)
+    bins = np.linspace(-1, 1, 21)
+    v0s, errs, A = [], [], np.array([5, 10, 20, 30]) * D
+    for width in A:
+        v0 = 1.3 * np.sqrt(G * width)
+        xi = rng.uniform(-1, 1, 20000)
+        vy = -(beverloo.arch_profile(xi, v0) + rng.normal(0, 0.1 * v0, xi.size))
+        prof = beverloo.velocity_profile(xi, np.zeros_like(xi), vy, 0.5 * D, bins)
+        got, err = beverloo.fit_centre_velocity(prof["xi"], prof["v"], prof["v_err"])
+        assert got == pytest.approx(v0, abs=4 * err)
+        v0s.append(got)
+        errs.append(err)
+    scaling = beverloo.power_law_fit(A, np.array(v0s), np.array(errs))
+    assert scaling["beta"] == pytest.approx(0.5, abs=4 * scaling["beta_err"])
+    assert scaling["beta_err"] < 0.02
+
+
+# ---- the silo deck -------------------------------------------------------------
+SMALL = dict(N=1000, width=25, a=10, a_max=10, frames_per_t=20, overlap_every=1)
+T_RUN, T_SKIP = 0.6, 0.2
+
+
+@pytest.fixture(scope="module")
+def silo(shared_run):
+    """silo(engine, t_run) -> SiloRun of the small silo, each run once."""
+    cache = {}
+
+    def _run(engine, t_run=T_RUN, np_ranks=1):
+        key = (engine, t_run, np_ranks)
+        if key not in cache:
+            rundir = shared_run("silo.in", engine, np_ranks, t_run=t_run, **SMALL)
+            cache[key] = beverloo.load(rundir)
+        return cache[key]
+    return _run
+
+
+def check_bookkeeping(run):
+    """Conservation and overlap checks shared by both engines."""
+    N = run.N
+    assert N >= SMALL["N"]
+    # beverloo.load has checked N at every check; every frame too:
+    traj = trajectory.read_dump(run.path / "traj.dump")
+    assert traj.n_atoms == N and traj.n_frames >= 5
+    in_play = (traj.types == 1).sum(axis=1)
+    parked = (traj.types == 2).sum(axis=1)
+    assert np.all(in_play + parked == N)
+    # the head is constant: fewer than one row's worth out of play at a time
+    assert parked.max() < run.scene["per_row"]
+    # disks were fed back: all exits but those parked now came back as rows
+    out, fed = int(run.result["n_out"]), int(run.result["n_inserted"])
+    assert out > 100 and fed == out - int(run.result["n_parked"])
+    assert int(run.result["feed_skipped"]) == 0
+    # no overlap beyond the contact model's tolerance, sampled every step
+    tol = run.model["overlap_tol"] * run.model["D"]
+    assert run.overlap["disk_disk"].max() < tol
+    assert run.overlap["disk_wall"].max() < tol
+    # the rows laid do not overlap anything: in every frame, no two disks in
+    # play closer than D (1 - tol)
+    from scipy.spatial import cKDTree
+    for pos, ty in zip(traj.pos, traj.types):
+        p = pos[ty == 1]
+        d, _ = cKDTree(p).query(p, k=2)
+        assert d[:, 1].min() > run.model["D"] - tol
+    # every exit crossed the hole
+    assert np.all((run.exits.x > run.scene["hole_lo"]) & (run.exits.x < run.scene["hole_hi"]))
+
+
+def test_silo_conserves_disks_and_does_not_overlap(silo):
+    check_bookkeeping(silo("lammps"))
+
+
+def test_silo_flow_is_steady(silo):
+    """First and second half of [T_SKIP, T_RUN]: rates within 3 standard
+    errors (time blocks) and within 20%."""
+    run = silo("lammps")
+    half = beverloo.halves(run.exits.t, T_SKIP, run.t_end)
+    assert abs(half["diff"]) < 3 * half["diff_err"], half
+    assert abs(half["diff"]) < 0.2 * half["W1"], half
+    row = beverloo.run_summary(run, T_SKIP)
+    assert row["n_exits"] > 200
+    # the outlet profiles are finite where disks pass, and the exits through
+    # the outlet agree with the rate to within 25% (profiles and count)
+    assert np.all(np.isfinite(row["v_profile"][2:-2])) and row["v0"] > 0
+    assert row["W_from_profiles"] == pytest.approx(row["W"], rel=0.25)
+
+
+def test_silo_two_ranks(silo):
+    """On 2 ranks (LAMMPS: tiled, rcb) the bookkeeping holds and the flow
+    rate over [0.1, 0.3] T is that of 1 rank within 15%."""
+    two = silo("lammps", t_run=0.3, np_ranks=2)
+    check_bookkeeping(two)
+    assert two.record["np"] == 2
+    one = silo("lammps")
+    w1 = beverloo.flow_rate(one.exits.t, 0.1, 0.3, 5)[0]
+    w2 = beverloo.flow_rate(two.exits.t, 0.1, 0.3, 5)[0]
+    assert w2 == pytest.approx(w1, rel=0.15)
+
+
+def test_silo_on_liggghts(silo):
+    check_bookkeeping(silo("liggghts", t_run=0.25))
+
+
+def test_bad_silo_input_is_refused(run_deck):
+    cases = (({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
+             ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),
+             ({"a": 12, "a_max": 10}, "wider than a_max"),
+             ({"N": 50, "width": 25}, "too short for a steady flow"),
+             ({"feed_gap": 0.9}, "feed_gap"))
+    for k, (variables, message) in enumerate(cases):
+        with pytest.raises(runner.RunError, match=message):
+            run_deck("silo.in", "lammps", name=f"bad{k}", **variables)
