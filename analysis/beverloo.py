@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .trajectory import TextDump, TrajectoryError, read_text_dump
+from .settling import read_columns
+from .trajectory import TextDump, read_text_dump
 
 
 # ---- readers -------------------------------------------------------------
@@ -35,19 +36,14 @@ def read_silo_log(path: str | Path) -> dict[str, np.ndarray]:
     t [T], n_disks (all disks, in play and parked), n_parked (exited, not
     yet fed back), n_exit (exits at this check), n_out (exits so far),
     n_rows (rows laid so far), n_inserted (disks laid so far)."""
-    path = Path(path)
-    if not path.is_file():
-        raise TrajectoryError(f"{path}: missing silo log")
-    data = np.loadtxt(path, comments="#", ndmin=2)
     names = ("t", "n_disks", "n_parked", "n_exit", "n_out", "n_rows", "n_inserted")
-    if data.shape[1] != len(names):
-        raise TrajectoryError(f"{path}: expected {len(names)} columns")
+    data = read_columns(path, len(names))
     return {k: data[:, i] for i, k in enumerate(names)}
 
 
 def read_overlap_log(path: str | Path) -> dict[str, np.ndarray]:
     """overlap.txt: t [T], largest disk-disk and disk-wall overlap [L]."""
-    data = np.loadtxt(path, comments="#", ndmin=2)
+    data = read_columns(path, 3)
     return {"t": data[:, 0], "disk_disk": data[:, 1], "disk_wall": data[:, 2]}
 
 

@@ -41,12 +41,6 @@ def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
     return float(np.mean(heights[t >= t_from]) / heights[0] - 1.0)
 
 
-def floor_height(t: np.ndarray, A: float, omega: float) -> np.ndarray:
-    """The moving floor's height y_w(t) = A (1 - cos omega t) [L]
-    (decks/common/floor_motion.in)."""
-    return A * (1.0 - np.cos(omega * t))
-
-
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:
     """Edges of horizontal slabs bin_D diameters thick from 0 up to (at
     least) height [L]."""
