@@ -148,15 +148,16 @@ define ARCH_RUN
 	  -v t_max 5 -v t_quiet 0.1
 endef
 
-# runs/vibrate/ENGINE_sSIDE_eE_gG_seedSEED_aA_wOMEGA_FLOOR_hH_tT_npNP: the
-# bed settled with the same e and g vibrated with amplitude A (in D) and
-# angular frequency OMEGA, FLOOR = moving | stationary, in a box H tall,
-# for a time T
+# runs/vibrate/ENGINE_sSIDE_eE_gG_seedSEED_aA_wOMEGA_FLOOR_hH_tT_kTK_npNP: the
+# bed settled with the same e and g, given Maxwellian velocities at kT = K
+# (0: at rest), vibrated with amplitude A (in D) and angular frequency
+# OMEGA, FLOOR = moving | stationary, in a box H tall, for a time T
 $(RUNS)/vibrate/%/done.json: decks/vibrate.in $(DECKS_COMMON) $$(call bed_of,$$*)/done.json \
                              | $(VENV_OK) $(LIGGGHTS_OK)
 	$(RUN) $< $(@D) --engine $(call field,1,$*) \
-	  --np $(patsubst np%,%,$(call field,11,$*)) --require $(call bed_of,$*) \
+	  --np $(patsubst np%,%,$(call field,12,$*)) --require $(call bed_of,$*) \
 	  -v bed $(CURDIR)/$(call bed_of,$*)/bed.data \
+	  -v kT_start $(patsubst kT%,%,$(call field,11,$*)) \
 	  -v e $(patsubst e%,%,$(call field,3,$*)) -v g $(patsubst g%,%,$(call field,4,$*)) \
 	  -v A_D $(patsubst a%,%,$(call field,6,$*)) -v omega $(patsubst w%,%,$(call field,7,$*)) \
 	  -v floor $(call field,8,$*) -v H $(patsubst h%,%,$(call field,9,$*)) \
@@ -259,11 +260,12 @@ $(FIGURES)/fig5.png: scripts/fig5.py $(wildcard analysis/*.py) $(FIG5_RUN)/done.
 
 # ---- vibrated floor (paper fig 7) and the onset of fluidization -------------
 # the paper's two regimes, on its stationary floor and on a moving one, with
-# its e = 0.97, in a box tall enough for the 11.5 D stroke
+# its e = 0.97, in a box tall enough for the 11.5 D stroke, each from the
+# paper's initial temperature (kT 1.4 and 3.1: its beds start hot)
 FIG7_E  := 0.97
-vibrate_run = $(RUNS)/vibrate/$(ENGINE)_s$(SIDE)_e$1_g$(G)_seed$(SEED)_a$2_w$3_$4_h$5_t$6_np$(NP)
-FIG7_RUNS := $(foreach f,stationary moving,$(call vibrate_run,$(FIG7_E),0.1,3000,$(f),2,0.5) \
-                                          $(call vibrate_run,$(FIG7_E),11.5,22,$(f),2,2))
+vibrate_run = $(RUNS)/vibrate/$(ENGINE)_s$(SIDE)_e$1_g$(G)_seed$(SEED)_a$2_w$3_$4_h$5_t$6_kT$7_np$(NP)
+FIG7_RUNS := $(foreach f,stationary moving,$(call vibrate_run,$(FIG7_E),0.1,3000,$(f),2,0.5,1.4) \
+                                          $(call vibrate_run,$(FIG7_E),11.5,22,$(f),2,2,3.1))
 fig7: $(FIGURES)/fig7.png
 $(FIGURES)/fig7.png: scripts/fig7.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(FIG7_RUNS)) \
                      $(call inputs_stamp,fig7,$(FIG7_RUNS))
@@ -276,12 +278,17 @@ ONSET_GAMMA       := 0.5 1 2 4 8
 ONSET_GAMMA_HIGH  := 32 128
 ONSET_OMEGA       := 50
 ONSET_A_D         := 0.1
+# every onset run starts from the settled bed stirred to kT = ONSET_KT: the
+# stationary floor cannot set a bed at rest in motion (it kicks a disk only
+# when its contact with the floor ends), and the moving floor's bed cools
+# back to rest within a few hundredths of tau below Gamma = 1
+ONSET_KT          := 0.1
 D_OF_DECKS        := $(shell awk '$$1 == "variable" && $$2 == "D" {print $$4}' decks/common/disk_defaults.in)
 onset_A_D   = $(shell awk 'BEGIN {printf "%.4g", $1 * $(G) / ($(ONSET_OMEGA)^2 * $(D_OF_DECKS))}')
 onset_omega = $(shell awk 'BEGIN {printf "%.4g", sqrt($1 * $(G) / ($(ONSET_A_D) * $(D_OF_DECKS)))}')
 ONSET_RUNS := $(foreach f,moving stationary,\
-  $(foreach G_,$(ONSET_GAMMA),$(call vibrate_run,$(E),$(call onset_A_D,$(G_)),$(ONSET_OMEGA),$(f),1.5,1)) \
-  $(foreach G_,$(ONSET_GAMMA) $(ONSET_GAMMA_HIGH),$(call vibrate_run,$(E),$(ONSET_A_D),$(call onset_omega,$(G_)),$(f),1.5,1)))
+  $(foreach G_,$(ONSET_GAMMA),$(call vibrate_run,$(E),$(call onset_A_D,$(G_)),$(ONSET_OMEGA),$(f),1.5,1,$(ONSET_KT))) \
+  $(foreach G_,$(ONSET_GAMMA) $(ONSET_GAMMA_HIGH),$(call vibrate_run,$(E),$(ONSET_A_D),$(call onset_omega,$(G_)),$(f),1.5,1,$(ONSET_KT))))
 onset: $(FIGURES)/onset.png
 $(FIGURES)/onset.png: scripts/onset.py $(wildcard analysis/*.py) $(addsuffix /done.json,$(ONSET_RUNS)) \
                       $(call inputs_stamp,onset,$(ONSET_RUNS))

@@ -60,7 +60,11 @@ def exits_at_crossing(log: np.ndarray, dt: float, g: float,
     """Extrapolate each logged free fall back to y = 0.
 
     A disk logged at (y < 0, vy < 0) crossed y = 0 a time s earlier, with
-    y = vy s + g s^2 / 2, so s = (-vy - sqrt(vy^2 + 2 g y)) / g.
+    y = vy s + g s^2 / 2, so s = (-vy - sqrt(vy^2 + 2 g y)) / g. A disk
+    slower than any free fall from y = 0 (vy^2 + 2 g y < 0) was held back
+    below it by the hole's edge (a frictional disk rubbing it, or a small
+    disk of a polydisperse bed reaching the edge's side): its crossing is
+    taken at its logged speed, s = y / vy.
     With free_fall False (a cohesive liquid's jet is still bound to the
     liquid above; a tapped silo, whose gravity changes during each tap), the
     exits are taken as logged, within exit_every steps of the crossing.
@@ -69,10 +73,13 @@ def exits_at_crossing(log: np.ndarray, dt: float, g: float,
     if np.any(y >= 0):
         raise TrajectoryError("an exit was logged above the hole's plane")
     if free_fall:
+        if np.any(vy >= 0):
+            raise TrajectoryError("an exit log row is not falling (vy >= 0)")
         disc = vy**2 + 2.0 * g * y
-        if np.any(disc < 0) or np.any(vy >= 0):
-            raise TrajectoryError("an exit log row is not a downward free fall")
-        s = (-vy - np.sqrt(disc)) / g if g > 0 else -y / -vy
+        held = disc < 0
+        s = y / vy
+        if g > 0:
+            s = np.where(held, s, (-vy - np.sqrt(np.where(held, 0.0, disc))) / g)
     else:
         s = np.zeros_like(y)
     order = np.argsort(step * dt - s, kind="stable")

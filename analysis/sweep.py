@@ -18,12 +18,14 @@ Units: reduced (L = m = kT = 1), lengths in L unless said "in D".
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from .contact import contact_time
 
-# the contact model's defaults (decks/common/contact_model.in)
+# the contact model's defaults (decks/common/contact_model.in); a scene's
+# deck may set its own before it includes the model (deck_defaults)
 DEFAULT_OVERLAP_TOL = 0.01
 DEFAULT_STEPS_PER_CONTACT = 20
 MAX_DT_OVER_TC = 0.1
@@ -31,6 +33,21 @@ VERLET_LIMIT = 2.0 / math.pi  # dt = 2/w0 = (2/pi) tc (e -> 1): Verlet's bound
 
 
 # ---- the contact model, as the deck derives it ------------------------------
+def deck_defaults(deck: Path) -> tuple[float, float]:
+    """(overlap_tol, steps_per_contact) a deck runs with when neither is
+    given with -var: its own `variable NAME index VALUE` line if it has one
+    (the first definition of an index variable wins), else the contact
+    model's."""
+    found = {}
+    for line in Path(deck).read_text().splitlines():
+        words = line.split("#", 1)[0].split()
+        if len(words) == 4 and words[0] == "variable" and words[2] == "index" \
+                and words[1] in ("overlap_tol", "steps_per_contact"):
+            found.setdefault(words[1], float(words[3]))
+    return (found.get("overlap_tol", DEFAULT_OVERLAP_TOL),
+            found.get("steps_per_contact", DEFAULT_STEPS_PER_CONTACT))
+
+
 def derived_kn(vmax: float, overlap_tol: float, D: float, m: float = 1.0,
                load_layers: float = 0.0, g: float = 0.0) -> float:
     """kn = max(m (vmax/delta)^2, load_layers m g / delta), delta = tol D."""

@@ -106,7 +106,8 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
             m: float = 1.0) -> dict:
     """A vibrate.in run: time series of bed height, centre-of-mass height
     (both above the floor), temperature and collision rate, and their
-    means over t >= t_from (the expansions relative to t = 0)."""
+    means over t >= t_from (the expansions relative to t = 0); the kinetic
+    energy per disk at its largest and on average over t >= t_from."""
     D, L, H = model["D"], scene["L"], scene["H"]
     t = (traj.steps - traj.steps[0]) * model["dt"]
     y_w = np.interp(t, record["t"], record["floor_y"])
@@ -125,6 +126,9 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
             "com_expansion": float(com[late].mean() / com[0] - 1.0),
             "T_initial": float(temp[0]), "T_final": float(temp[late].mean()),
             "collision_rate_mean": rate_late,
+            # kinetic energy per disk [M L^2/T^2], every record
+            "ke_max": float(record["ke"].max()),
+            "ke_late": float(record["ke"][late_rec].mean()),
             # no contact in any late frame: no measured rate, tau_c unbounded
             "omega_tau_c": float(scene["omega"] / rate_late) if rate_late > 0 else float("inf"),
             "Gamma": scene["Gamma"]}

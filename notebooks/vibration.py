@@ -32,7 +32,7 @@ sys.path.insert(0, str(REPO))
 from analysis import vibration  # noqa: E402
 
 rundir = Path(os.environ.get("VIBRATE_RUN", REPO / "runs/vibrate/"
-              "lammps_s30_e0.97_g40_seed15485863_a0.1_w3000_stationary_h2_t0.5_np1"))
+              "lammps_s30_e0.97_g40_seed15485863_a0.1_w3000_stationary_h2_t0.5_kT1.4_np1"))
 s, traj, model, scene = vibration.load(rundir)
 D, L, H = model["D"], scene["L"], scene["H"]
 print(f"{scene['floor']} floor: A = {scene['A_D']:g} D, omega = {scene['omega']:g}, "

@@ -9,6 +9,11 @@ Runs, one after another so that no two share the cores:
     frictionless default), LAMMPS pair granular with the same frictionless
     Hooke contact (-v lammps_pair granular) and LIGGGHTS hooke/stiffness,
     each on 1 and 2 ranks, in BENCHDIR/settle/<configuration>_np<ranks>;
+  - the constant-head silo decks/silo.in at the size of `make beverloo`
+    (20 000 disks, 80 D wide, a = 10 D, SILO_VARIABLES) on LAMMPS (comm_style
+    tiled with rcb balancing) and LIGGGHTS (a static split along y), on 1
+    and 2 ranks, in BENCHDIR/silo/<engine>_np<ranks>: the speed-up from 1
+    to 2 ranks of one large silo (issue 9);
   - decks/chute.in (32,000 spheres, the system of LAMMPS's bench/in.chute,
     LAMMPS only) on 1 and 2 ranks, in BENCHDIR/chute/lammps_np<ranks>,
     timing N steps (the deck's default unless --chute-steps is given).
@@ -35,6 +40,10 @@ from scripts import run as runner  # noqa: E402
 LOOP = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps "
                   r"with (\d+) atoms")
 RANKS = (1, 2)
+# one `make beverloo` silo (its BEV_* defaults), run for a short while: the
+# pile starts draining at t = 0, so every step is a production step
+SILO_VARIABLES = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05,
+                  "steps_per_contact": 10, "vmax_factor": 1.5}
 
 
 class Config:
@@ -54,7 +63,8 @@ class Config:
         self.timed = timed
 
 
-def configurations(settle_vars: dict, chute_vars: dict) -> list[Config]:
+def configurations(settle_vars: dict, chute_vars: dict,
+                   silo_vars: dict = SILO_VARIABLES) -> list[Config]:
     return [
         Config("lammps-gran-hooke", "LAMMPS gran/hooke", "settle",
                "settle.in", "lammps", "gran/hooke", settle_vars),
@@ -63,6 +73,10 @@ def configurations(settle_vars: dict, chute_vars: dict) -> list[Config]:
                {**settle_vars, "lammps_pair": "granular"}),
         Config("liggghts", "LIGGGHTS hooke/stiffness", "settle", "settle.in",
                "liggghts", "gran hooke/stiffness", settle_vars),
+        Config("lammps", "LAMMPS silo (tiled, rcb)", "silo", "silo.in",
+               "lammps", "gran/hooke", silo_vars),
+        Config("liggghts", "LIGGGHTS silo (static split)", "silo", "silo.in",
+               "liggghts", "gran hooke/stiffness", silo_vars),
         Config("lammps", "LAMMPS gran/hooke/history (chute)", "chute",
                "chute.in", "lammps", "gran/hooke/history", chute_vars,
                timed="last"),
@@ -129,7 +143,15 @@ def report(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> No
                   f"{r['steps']:9d} {r['atom_steps_per_second']:13.3g}")
         print(f"{scene}: fastest {ranked[0]['configuration']} on "
               f"{ranked[0]['np']} rank(s)")
+    for config, gain in speed_ups(rows).items():
+        print(f"{config}: 2 ranks / 1 rank = {gain:.2f}")
     plot(stem, rows, variables, chute_vars)
+
+
+def speed_ups(rows: list[dict]) -> dict:
+    """Atom-steps/s on 2 ranks over 1, per configuration."""
+    rate = {(r["configuration"], r["np"]): r["atom_steps_per_second"] for r in rows}
+    return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
 
 
 def plot(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None:
@@ -163,6 +185,7 @@ def plot(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None
         xs = [xi for xi, r in zip(x, rows) if r["scene"] == scene]
         atoms = next(r["atoms"] for r in rows if r["scene"] == scene)
         label = {"settle": f"settling run, {atoms} disks (2D)",
+                 "silo": f"silo, {atoms} disks (2D)",
                  "chute": f"LAMMPS chute benchmark, {atoms} spheres (3D)"}.get(
                      scene, scene)
         ax.text(sum(xs) / len(xs), 1.01, label, ha="center", va="bottom",
@@ -170,6 +193,8 @@ def plot(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None
     figio.save(fig, stem, {"cores": os.cpu_count(),
                            "settle_variables": variables,
                            "chute_variables": chute_vars,
+                           "silo_variables": SILO_VARIABLES,
+                           "speed_up_1_to_2_ranks": speed_ups(rows),
                            "engines": figio.engines(rows), "runs": rows})
 
 

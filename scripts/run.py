@@ -10,7 +10,9 @@ RUNDIR/screen.log (the engines' own log files would repeat it). Two variables ar
 always passed to the deck: ``engine`` and ``decks`` (the absolute path of
 decks/, for its include files).
 
-A run counts as finished only when RUNDIR/done.json exists. It is removed
+A killed run resumes from its checkpoint, if its deck writes one and it is
+run again with the same deck, engine and variables (scripts/checkpoint.py;
+done.json then records `resumed_from`). A run counts as finished only when RUNDIR/done.json exists. It is removed
 when a run starts and written (atomically) only after the engine exited
 cleanly, so a killed or failed run is never taken for a finished one and the
 next ``make`` runs it again. done.json records the engine and its version,
@@ -33,10 +35,13 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+from scripts import checkpoint  # noqa: E402
 DECKS = REPO / "decks"
 ENGINES = ("lammps", "liggghts")
 DONE = "done.json"
 SCREEN = "screen.log"
+ENGINE_PID = "engine.pid"
 
 # Debian's LIGGGHTS is linked against OpenMPI: it must be started by
 # OpenMPI's own launcher (MPICH's would start N serial copies).
@@ -122,6 +127,26 @@ def validate(engine: str, np_ranks: int, deck: Path, requires: list[Path]):
                            f"(no {DONE}): run it first")
 
 
+def refuse_if_engine_alive(rundir: Path) -> None:
+    """Raise RunError if the engine of an earlier run in `rundir` is still
+    running (its runner was killed without passing the signal on): two
+    engines would write the same files."""
+    pidfile = rundir / ENGINE_PID
+    try:
+        pgid = int(pidfile.read_text())
+    except (FileNotFoundError, ValueError):
+        return
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        pidfile.unlink(missing_ok=True)
+        return
+    except PermissionError:
+        pass
+    raise RunError(f"an engine of an earlier run (process group {pgid}) is still "
+                   f"running in {rundir}: stop it (kill -- -{pgid}) or wait for it")
+
+
 def write_json_atomic(path: Path, data: dict):
     """Write JSON so that readers see the old file or the whole new one."""
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
@@ -143,10 +168,22 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
     variables = dict(variables or {})
     deck = Path(deck).resolve()
     validate(engine, np_ranks, deck, [Path(p) for p in requires])
-    cmd, env = engine_command(engine, np_ranks, deck, variables)
     rundir = Path(rundir)
     rundir.mkdir(parents=True, exist_ok=True)
+    refuse_if_engine_alive(rundir)
     (rundir / DONE).unlink(missing_ok=True)
+    # a killed run of the same deck, engine and variables that left a
+    # checkpoint goes on from it (scripts/checkpoint.py)
+    resumed = checkpoint.prepare(rundir, {"deck": str(deck), "engine": engine,
+                                          "variables": variables})
+    if resumed:
+        if echo:
+            echo(f"[{rundir.name}] resuming from the checkpoint at step "
+                 f"{resumed['step']} (t = {resumed['t']:g})")
+        if (rundir / SCREEN).exists():
+            os.replace(rundir / SCREEN, rundir / f"{SCREEN}.before_step{resumed['step']}")
+    cmd, env = engine_command(engine, np_ranks, deck,
+                              {**variables, "resume": 1} if resumed else variables)
 
     start = last_progress = time.time()
     grid, version, errors = None, None, []
@@ -155,6 +192,9 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
                                 stdout=subprocess.PIPE, errors="replace",
                                 stderr=subprocess.STDOUT,
                                 start_new_session=True)
+        # the engine's process group, for a later run in this directory to
+        # see whether it outlived a runner killed with SIGKILL
+        (rundir / ENGINE_PID).write_text(f"{proc.pid}\n")
 
         def stop(signum, _frame):
             # take the whole MPI job down with us, then die of the signal
@@ -182,6 +222,7 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
                     last_progress = time.time()
                     echo(f"[{rundir.name}] {line.rstrip()}")
             status = proc.wait()
+            (rundir / ENGINE_PID).unlink(missing_ok=True)
         finally:
             for s, handler in previous.items():
                 signal.signal(s, handler)
@@ -204,6 +245,9 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         "wall_seconds": round(wall, 3),
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
+    if resumed:
+        record["resumed_from"] = {"step": resumed["step"], "t": resumed["t"]}
+    checkpoint.finish(rundir, resumed)
     write_json_atomic(rundir / DONE, record)
     return record
 

@@ -44,10 +44,16 @@ two seeds do); an error below it is labelled "noise". Cost: wall
 seconds of the engine's loop (its "Loop time" lines) per unit simulated
 time, and steps per unit time.
 
+"The default" above is the contact model's (overlap_tol 0.01, dt = tc/20,
+REFERENCE). Each scene's deck then takes the setting this chart chooses
+(choose_defaults: within the tolerance or the noise, inside the time-step
+guard, and for the settling bed no softer than the scenes that read it);
+the stars mark the deck's setting as it stands.
+
 Output: FIGURES/speed_accuracy.png, .json (`points`, `defaults`: per scene
 the cheapest setting whose headline error stays within the tolerance, or
-below the noise, and the current default's error; `fits`, `noise`, the
-grid and what was skipped).
+below the noise, and the deck's and the contact model's defaults with their
+errors; `fits`, `noise`, the grid and what was skipped).
 """
 from __future__ import annotations
 
@@ -74,7 +80,12 @@ STIFF_TOL = 0.00562                    # one stiffer spring (kn x 3.2), default 
 STEPS = (100, 40, 20, 10, 5, 3, 2, 1.5)  # steps_per_contact: dt/tc 0.01 ... 0.67
 LIGGGHTS_TOLS = (0.01, 0.1)
 MAX_RELATIVE_COST = 1.5                # skip points costing more x the default
-DEFAULT = (sweep.DEFAULT_OVERLAP_TOL, sweep.DEFAULT_STEPS_PER_CONTACT)
+# the contact model's own default: where the noise members run, the
+# baseline of the speed-ups, and the slices of panels (e) and (f)
+REFERENCE = (sweep.DEFAULT_OVERLAP_TOL, sweep.DEFAULT_STEPS_PER_CONTACT)
+DECKS = Path(__file__).resolve().parent.parent / "decks"
+SCENE_DECK = {"collision": "collision.in", "settle": "settle.in",
+              "hopper": "hopper.in", "vibrate": "vibrate.in"}
 E = 0.95
 D = 0.03
 G = 40.0
@@ -98,7 +109,7 @@ VIB_PERIODS = 2   # the expansion is averaged over the last 2 floor periods
 VMAX = {"collision": COLLISION_VMAX,
         "settle": math.sqrt(2 * G) + 3.0,
         "hopper": math.sqrt(2 * G),
-        "vibrate": 2 * VIB_A_D * D * VIB_OMEGA + math.sqrt(2 * G * VIB_H)}
+        "vibrate": 2 * 2 * VIB_A_D * D * VIB_OMEGA + math.sqrt(2 * G * VIB_H)}  # floor_squeeze 2
 SIM_TIME = {"collision": None, "settle": 0.6, "hopper": HOPPER_T_MAX, "vibrate": VIB_T}
 OBSERVABLES = {
     "collision": ("e_mean", "e_worst", "peak_overlap"),
@@ -133,7 +144,7 @@ def fmt(x: float) -> str:
 
 def relative_cost(tol: float, spc: float) -> float:
     """Steps per unit time relative to the default: kn ~ tol^-2, dt ~ 1/spc."""
-    return (DEFAULT[0] / tol) * (spc / DEFAULT[1])
+    return (REFERENCE[0] / tol) * (spc / REFERENCE[1])
 
 
 def grid(scene: str, engine: str = "lammps") -> list[tuple[float, float]]:
@@ -142,7 +153,7 @@ def grid(scene: str, engine: str = "lammps") -> list[tuple[float, float]]:
     pts = [(t, s) for t in tols for s in STEPS
            if scene == "collision" or relative_cost(t, s) <= MAX_RELATIVE_COST]
     if scene in ("settle", "hopper") or (scene == "collision" and engine == "lammps"):
-        pts.append((STIFF_TOL, DEFAULT[1]))
+        pts.append((STIFF_TOL, REFERENCE[1]))
     return pts
 
 
@@ -153,8 +164,8 @@ def skipped() -> dict:
                        "relative_cost": relative_cost(t, s)}
                       for t in TOLS for s in STEPS
                       if relative_cost(t, s) > MAX_RELATIVE_COST]
-    out["vibrate"].append({"overlap_tol": STIFF_TOL, "steps_per_contact": DEFAULT[1],
-                           "relative_cost": relative_cost(STIFF_TOL, DEFAULT[1])})
+    out["vibrate"].append({"overlap_tol": STIFF_TOL, "steps_per_contact": REFERENCE[1],
+                           "relative_cost": relative_cost(STIFF_TOL, REFERENCE[1])})
     return out
 
 
@@ -188,13 +199,13 @@ def jobs(root: Path, np_ranks: int) -> tuple[list[sweep_runs.Job], list[dict]]:
     def settle_name(tol, spc, seed):
         return f"lammps_tol{fmt(tol)}_spc{fmt(spc)}_t{fmt(SETTLE_T_MAX)}_seed{seed}"
 
-    bed = f"settle/{settle_name(*DEFAULT, SEEDS[0])}"
-    beds = {s: f"settle/{settle_name(*DEFAULT, s)}" for s in SEEDS}
+    bed = f"settle/{settle_name(*REFERENCE, SEEDS[0])}"
+    beds = {s: f"settle/{settle_name(*REFERENCE, s)}" for s in SEEDS}
     for tol, spc in grid("settle"):
         add("settle", "lammps", tol, spc, settle_name(tol, spc, SEEDS[0]),
             "settle.in", {"seed": SEEDS[0], "t_max": SETTLE_T_MAX})
     for seed in SEEDS[1:]:
-        add("settle", "lammps", *DEFAULT, settle_name(*DEFAULT, seed), "settle.in",
+        add("settle", "lammps", *REFERENCE, settle_name(*REFERENCE, seed), "settle.in",
             {"seed": seed, "t_max": SETTLE_T_MAX}, member=f"seed {seed}")
 
     def hopper_name(tol, spc, jseed=0):
@@ -205,7 +216,7 @@ def jobs(root: Path, np_ranks: int) -> tuple[list[sweep_runs.Job], list[dict]]:
         add("hopper", "lammps", tol, spc, hopper_name(tol, spc), "hopper.in",
             {"a": HOLE, "t_max": HOPPER_T_MAX}, bed_of=bed)
     for js in JITTER_SEEDS:
-        add("hopper", "lammps", *DEFAULT, hopper_name(*DEFAULT, js), "hopper.in",
+        add("hopper", "lammps", *REFERENCE, hopper_name(*REFERENCE, js), "hopper.in",
             {"a": HOLE, "t_max": HOPPER_T_MAX, "jitter": JITTER, "jitter_seed": js},
             member=f"jitter seed {js}", bed_of=bed)
 
@@ -219,7 +230,7 @@ def jobs(root: Path, np_ranks: int) -> tuple[list[sweep_runs.Job], list[dict]]:
         add("vibrate", "lammps", tol, spc, vib_name(tol, spc, SEEDS[0]), "vibrate.in",
             vib, bed_of=bed)
     for seed in SEEDS[1:]:
-        add("vibrate", "lammps", *DEFAULT, vib_name(*DEFAULT, seed), "vibrate.in",
+        add("vibrate", "lammps", *REFERENCE, vib_name(*REFERENCE, seed), "vibrate.in",
             vib, member=f"bed seed {seed}", bed_of=beds[seed])
     return out, points
 
@@ -352,18 +363,13 @@ def measure_all(points, by_key, results, workers: int) -> list[dict]:
 
 
 # ---- references, noise, errors ----------------------------------------------------
-def is_default(p: dict) -> bool:
-    return (math.isclose(p["overlap_tol"], DEFAULT[0])
-            and math.isclose(p["steps_per_contact"], DEFAULT[1]))
-
-
 def references(points: list[dict]) -> tuple[dict, dict, dict]:
     """(fits, noise, reference) per scene and observable, and set every
     point's errors and labels."""
     fits, noise, ref = {}, {}, {}
     for scene in ("settle", "hopper", "vibrate"):
         pts = [p for p in points if p["scene"] == scene and p["ok"]]
-        members = [p for p in pts if is_default(p)]
+        members = [p for p in pts if is_setting(p, REFERENCE)]
         for obs in OBSERVABLES[scene]:
             vals = np.array([p["values"][obs] for p in members], dtype=float)
             sigma = float(np.std(vals, ddof=1)) if len(vals) > 1 else float("nan")
@@ -396,9 +402,35 @@ def references(points: list[dict]) -> tuple[dict, dict, dict]:
     return fits, noise, ref
 
 
+# the scenes that start from the settled bed at rest: its spring must be no
+# softer than theirs, or the overlaps its weight made in the softer spring
+# spring apart in the stiffer one and kick the bed before the hole opens
+# (settled at overlap_tol 0.1 and read at 0.0316: about sqrt(g D)). The
+# vibrated bed is not one: the floor shakes it from the first period.
+BED_READERS = ("hopper",)
+
+
+def scene_default(scene: str) -> tuple[float, float]:
+    """(overlap_tol, steps_per_contact) the scene's deck runs with."""
+    return sweep.deck_defaults(DECKS / SCENE_DECK[scene])
+
+
+def is_setting(p: dict, setting: tuple[float, float]) -> bool:
+    return (math.isclose(p["overlap_tol"], setting[0])
+            and math.isclose(p["steps_per_contact"], setting[1]))
+
+
 def choose_defaults(points: list[dict], noise: dict, tolerance: float) -> dict:
+    """Per scene and engine: the cheapest swept setting whose headline
+    errors all stay within the tolerance (or below their noise), with
+    dt/tc inside the contact model's guard (the restitution of one
+    collision: the collision panel) and, for the settling bed, a spring no
+    softer than those of the chosen settings of the scenes that read the bed
+    (BED_READERS); beside it the deck's default and the contact model's
+    (REFERENCE)."""
     out = {}
-    for scene in OBSERVABLES:
+    order = [s for s in OBSERVABLES if s != "settle"] + ["settle"]
+    for scene in order:
         for engine in ("lammps", "liggghts"):
             pts = [p for p in points if p["scene"] == scene and p["engine"] == engine
                    and p["member"] == "sweep"]
@@ -421,31 +453,51 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float) -> dict:
                          "rest_time": p["values"].get("rest_time"),
                          "cost_to_rest_s": p["cost_s_per_tau"] * p["values"]["rest_time"]}
                          if scene == "settle" and p["cost_s_per_tau"] else {})
-            good = [p for p in pts if ok(p) and p["cost_s_per_tau"]]
+            kn_floor = 0.0
+            if scene == "settle":
+                kn_floor = max((out[r]["cheapest_within_tolerance"]["kn"] for r in BED_READERS
+                                if out.get(r, {}).get("cheapest_within_tolerance")),
+                               default=0.0)
+            good = [p for p in pts if ok(p) and p["cost_s_per_tau"]
+                    and p["dt_over_tc"] <= sweep.MAX_DT_OVER_TC + 1e-12
+                    and p["kn"] >= kn_floor]
             # a collision run's timing is its start-up and every-step dump of
             # 32 disks, milliseconds that the load scrambles: rank it by steps
             cost = ((lambda p: p["steps_per_tau"]) if scene in RANK_BY_STEPS
                     else (lambda p: p["cost_s_per_tau"]))
             cheapest = min(good, key=cost) if good else None
             by_steps = min(good, key=lambda p: p["steps_per_tau"]) if good else None
-            current = next((p for p in pts if is_default(p)), None)
+            beyond = [p for p in pts if ok(p) and p["cost_s_per_tau"]]
+            deck = scene_default(scene)
+            current = next((p for p in pts if is_setting(p, deck)), None)
+            reference = next((p for p in pts if is_setting(p, REFERENCE)), None)
             entry = {
                 "headline": list(heads), "tolerance": tolerance,
-                "rule": "every headline error <= max(tolerance, its relative noise); "
-                        "cheapest by " + ("steps per unit time" if scene in RANK_BY_STEPS
-                                          else "cost_s_per_tau"),
+                "rule": "every headline error <= max(tolerance, its relative noise), "
+                        f"dt/tc <= {sweep.MAX_DT_OVER_TC:g} (the time-step guard)"
+                        + (", kn >= the bed readers' chosen kn" if scene == "settle" else "")
+                        + "; cheapest by " + ("steps per unit time" if scene in RANK_BY_STEPS
+                                              else "cost_s_per_tau"),
                 "relative_noise": nz,
                 "resolved": all(nz[o] < tolerance for o in heads),
+                "deck": SCENE_DECK[scene],
                 "current_default": brief(current),
                 "current_default_within": bool(current and ok(current)),
+                "current_default_is_the_choice": bool(current and cheapest
+                                                      and current is cheapest),
+                "contact_model_default": brief(reference),
                 "cheapest_within_tolerance": brief(cheapest),
                 "fewest_steps_within_tolerance": brief(by_steps),
+                "cheapest_ignoring_the_guard": brief(min(beyond, key=cost) if beyond else None),
             }
-            if cheapest and current and current["cost_s_per_tau"]:
-                entry["speedup_over_default"] = current["cost_s_per_tau"] / cheapest["cost_s_per_tau"]
-                entry["step_ratio_over_default"] = current["steps_per_tau"] / cheapest["steps_per_tau"]
+            if kn_floor:
+                entry["kn_floor"] = kn_floor
+            for name, base in (("default", reference),):
+                if cheapest and base and base["cost_s_per_tau"]:
+                    entry[f"speedup_over_{name}"] = base["cost_s_per_tau"] / cheapest["cost_s_per_tau"]
+                    entry[f"step_ratio_over_{name}"] = base["steps_per_tau"] / cheapest["steps_per_tau"]
             out[f"{scene}" if engine == "lammps" else f"{scene} ({engine})"] = entry
-    return out
+    return {k: out[k] for k in sorted(out, key=lambda k: list(OBSERVABLES).index(k.split()[0]))}
 
 
 # ---- the figure ------------------------------------------------------------------
@@ -470,7 +522,7 @@ def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
                        edgecolor=c, s=18, zorder=3)
             front = sweep.pareto_front(cost, err)
             ax.plot(cost[front], err[front], ls=ls, color=c, lw=1.2, drawstyle="steps-post")
-            dflt = [p for p in ok if is_default(p)]
+            dflt = [p for p in ok if is_setting(p, scene_default(scene))]
             if dflt:
                 ax.scatter([dflt[0]["cost_s_per_tau"]],
                            [max(dflt[0]["errors"][obs], ERROR_FLOOR)], marker="*",
@@ -503,8 +555,12 @@ def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
         text = (f"cheapest within {100 * tolerance:g}%"
                 f"{'' if d.get('resolved') else ' (or noise)'}: overlap_tol "
                 f"{ch['overlap_tol']:g}, dt/tc {ch['dt_over_tc']:.3g}:\n"
-                f"{d.get('speedup_over_default', float('nan')):.3g}x cheaper than the default "
+                f"{d.get('speedup_over_default', float('nan')):.3g}x cheaper than tol 0.01, tc/20 "
                 f"({d.get('step_ratio_over_default', float('nan')):.3g}x fewer steps)")
+        cur = d.get("current_default")
+        if cur and scene != "collision":   # the collision sets the guard; no deck runs it
+            text += (f"; deck (star): {cur['overlap_tol']:g}, dt/tc {cur['dt_over_tc']:.3g}"
+                     + ("" if d.get("current_default_is_the_choice") else " (NOT the choice)"))
     ax.set_title(f"({letter}) {scene}\n{text}", fontsize=8.5)
     ax.legend(fontsize=6, loc="lower left")
 
@@ -525,7 +581,7 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict) -> No
         sig = noise[key]["sigma"] / abs(y0)
         shift = 1.0 + 0.025 * (k - 2.5)   # side by side, not on top of each other
         pts = [p for p in points if p["scene"] == scene and p["ok"] and p["member"] == "sweep"]
-        sl = sorted((p for p in pts if math.isclose(p["overlap_tol"], DEFAULT[0])),
+        sl = sorted((p for p in pts if math.isclose(p["overlap_tol"], REFERENCE[0])),
                     key=lambda p: p["dt_over_tc"])
         ax_dt.errorbar([p["dt_over_tc"] * shift for p in sl],
                        [p["values"][obs] / y0 for p in sl], yerr=sig, marker="o", ms=4,
@@ -546,11 +602,11 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict) -> No
         ax.set_ylabel("value / stiff limit (bars: the noise of one run)")
         ax.legend(fontsize=6)
     ax_dt.axvline(sweep.MAX_DT_OVER_TC, color="k", ls="--", lw=1)
-    ax_dt.axvline(1 / DEFAULT[1], color="k", ls=":", lw=1)
+    ax_dt.axvline(1 / REFERENCE[1], color="k", ls=":", lw=1)
     ax_dt.set_xlabel("dt / tc")
-    ax_dt.set_title(f"(e) at the default spring (overlap_tol {DEFAULT[0]:g}); "
+    ax_dt.set_title(f"(e) at the default spring (overlap_tol {REFERENCE[0]:g}); "
                     "-- guard, : default", fontsize=8.5)
-    ax_kn.axvline(DEFAULT[0], color="k", ls=":", lw=1)
+    ax_kn.axvline(REFERENCE[0], color="k", ls=":", lw=1)
     ax_kn.axvline(FIT_MAX_TOL, color="grey", ls="-.", lw=0.8)
     ax_kn.set_xlabel("softness: overlap_tol (overlap at vmax / D; kn ~ 1/overlap_tol^2)")
     ax_kn.set_title(f"(f) at dt/tc <= {FIT_MAX_DT_OVER_TC:g}: straight-line fits "
@@ -579,7 +635,7 @@ def main(argv=None) -> None:
         plot_scene(ax, scene, points, noise, defaults, args.tolerance, letter)
     plot_slices(axes[1, 1], axes[1, 2], points, fits, noise)
     fig.suptitle("Speed against accuracy of the soft (Hooke) disks: stars = the "
-                 "current default (overlap_tol 0.01, dt = tc/20), lines = Pareto "
+                 "scene deck's default, lines = Pareto "
                  f"fronts, open = below the noise (dotted), dashed grey = "
                  f"{100 * args.tolerance:g}%, x = blew up (lost atoms)\n"
                  f"grid: overlap_tol {', '.join(map(fmt, TOLS))} (+ {fmt(STIFF_TOL)} at tc/20 "

@@ -10,13 +10,22 @@ t_run = 0.6 T, overlaps sampled every step. What the tests state:
   - the flow is steady over [0.2, 0.6] T: the rates of its two halves
     agree within 3 standard errors (block errors) and within 20%;
   - on 2 ranks (0.3 T) the bookkeeping holds and the rate is that of 1;
-  - LIGGGHTS runs the same deck (shorter: 0.25 T) with the same bookkeeping.
+  - LIGGGHTS runs the same deck (shorter: 0.25 T) with the same bookkeeping;
+  - on both engines a silo killed after a checkpoint and run again goes on
+    from it, with the same bookkeeping and rate.
 """
+import os
+import signal
+import subprocess
+import sys
+import time
+
 import numpy as np
 import pytest
 
 from analysis import beverloo, trajectory
-from conftest import runner
+from conftest import REPO, runner
+from scripts import checkpoint
 
 # ---- synthetic: the fits -----------------------------------------------------
 G, D = 40.0, 0.03
@@ -266,3 +275,89 @@ def test_bad_silo_input_is_refused(run_deck):
     for k, (variables, message) in enumerate(cases):
         with pytest.raises(runner.RunError, match=message):
             run_deck("silo.in", "lammps", name=f"bad{k}", **variables)
+
+
+# ---- a killed silo resumes from its checkpoint --------------------------------
+T_KILL = 0.1    # kill once a checkpoint at or after this time exists
+
+
+def alive(group):
+    try:
+        os.killpg(group, 0)
+        return True
+    except ProcessLookupError:
+        return False
+
+
+def kill_after_checkpoint(rundir, engine, variables, t_kill=T_KILL, timeout=600):
+    """Start the runner on the small silo, SIGKILL it and its engine as soon
+    as checkpoint.in holds a state at t >= t_kill, and return that
+    checkpoint. Then leave behind what a run killed a little later would
+    have: a row of silo.txt and a traj.dump frame past the checkpoint, the
+    frame cut short."""
+    args = [sys.executable, str(REPO / "scripts" / "run.py"), str(REPO / "decks" / "silo.in"),
+            str(rundir), "--quiet", "--engine", engine]
+    for k, v in variables.items():
+        args += ["-v", k, str(v)]
+    proc = subprocess.Popen(args, start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + timeout
+    try:
+        while True:
+            ck = checkpoint.read(rundir) if (rundir / checkpoint.CHECKPOINT).exists() else None
+            if ck and ck["t"] >= t_kill:
+                break
+            assert proc.poll() is None, "the run ended before its checkpoint"
+            assert time.time() < deadline
+            time.sleep(0.05)
+    finally:
+        # a crash takes the engine down with its runner
+        pidfile = rundir / runner.ENGINE_PID
+        groups = [proc.pid] + ([int(pidfile.read_text())] if pidfile.exists() else [])
+        for group in groups:
+            try:
+                os.killpg(group, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        proc.wait()
+        while any(alive(g) for g in groups[1:]):
+            time.sleep(0.05)
+    assert not (rundir / runner.DONE).exists()
+    with open(rundir / "silo.txt", "a") as f:
+        f.write(f"{ck['t'] + 0.01} 1 2 3 4 5 6\n")
+    with open(rundir / "traj.dump", "a") as f:
+        f.write(f"ITEM: TIMESTEP\n{ck['step'] + 1000}\nITEM: NUMBER OF ATOMS\n1008\n"
+                "ITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n-0.5 0.5\nITEM: ATOMS id type x y\n1 1 0.")
+    return ck
+
+
+@pytest.mark.parametrize("engine", ["lammps", "liggghts"])
+def test_killed_silo_resumes(silo, tmp_path, engine):
+    """Killed after its checkpoint at t >= 0.1 and run again, the small silo
+    goes on from that checkpoint: its outputs carry every check once and
+    in order (none lost, none twice, nothing the killed run left past the
+    checkpoint), every disk is kept and every exit logged once
+    (check_bookkeeping), the checkpoint files are gone, and the rate over
+    [0.1, 0.25] T is that of the uninterrupted run within 15%."""
+    t_run = 0.25
+    variables = {**SMALL, "t_run": t_run, "checkpoint_every_t": 0.05}
+    rundir = tmp_path / f"silo-{engine}"
+    ck = kill_after_checkpoint(rundir, engine, variables)
+    runner.run(REPO / "decks" / "silo.in", rundir, engine, 1,
+               {k: str(v) for k, v in variables.items()}, echo=None)
+    run = beverloo.load(rundir)
+    assert run.record["resumed_from"] == {"step": ck["step"], "t": ck["t"]}
+    check_bookkeeping(run)
+    table = np.loadtxt(rundir / "silo.txt", ndmin=2)
+    steps = table[:, 0] / run.model["dt"]
+    assert np.allclose(np.diff(steps), run.scene["exit_every"], rtol=1e-6)
+    assert len(table) == run.scene["checks"]
+    assert len(np.unique(run.exits.id)) == len(run.exits.id) == int(run.result["n_out"])
+    traj = trajectory.read_dump(rundir / "traj.dump")
+    assert traj.n_frames >= 2 and np.all(np.diff(traj.steps) > 0)
+    assert not (rundir / checkpoint.CHECKPOINT).exists()
+    assert not list(rundir.glob("checkpoint_*.data"))
+    whole = silo(engine, t_run=T_RUN if engine == "lammps" else t_run)
+    w_whole = beverloo.flow_rate(whole.exits.t, 0.1, t_run, 5)[0]
+    w_resumed = beverloo.flow_rate(run.exits.t, 0.1, t_run, 5)[0]
+    assert w_resumed == pytest.approx(w_whole, rel=0.15)

@@ -128,3 +128,22 @@ def test_missing_or_truncated_outputs(discharge, tmp_path):
 def test_notebook_runs(discharge):
     out = run_notebook("hopper.py", HOPPER_RUN=str(discharge("lammps").path))
     assert "steady stage: v =" in out
+
+
+def test_exit_crossing_extrapolation():
+    """A free fall logged below the hole goes back to its crossing of y = 0
+    exactly; a disk slower than any free fall from y = 0 (held back by the
+    hole's edge) is taken back at its logged speed; a rising one is an
+    error."""
+    g, dt, v0, s_true = 40.0, 1e-5, 1.5, 0.004
+    y = -(v0 * s_true + 0.5 * g * s_true**2)
+    vy = -(v0 + g * s_true)
+    slow_y, slow_vy = -0.02, -0.5                     # 0.25 - 1.6 < 0
+    log = np.array([[1000, 7, 0.5, y, 0.1, vy],
+                    [1000, 8, 0.5, slow_y, 0.0, slow_vy]])
+    exits = hopper.exits_at_crossing(log, dt, g)
+    t = dict(zip(exits.id, exits.t))
+    assert t[7] == pytest.approx(1000 * dt - s_true, rel=1e-9)
+    assert t[8] == pytest.approx(1000 * dt - slow_y / slow_vy, rel=1e-9)
+    with pytest.raises(trajectory.TrajectoryError, match="not falling"):
+        hopper.exits_at_crossing(np.array([[1000, 9, 0.5, -0.01, 0.0, 0.2]]), dt, g)

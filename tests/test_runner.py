@@ -8,7 +8,7 @@ import time
 import pytest
 
 from analysis import trajectory
-from conftest import ENGINES, REPO
+from conftest import ENGINES, REPO, runner
 
 RUN_PY = [sys.executable, str(REPO / "scripts" / "run.py")]
 
@@ -87,6 +87,26 @@ def test_killed_run_is_not_done(tmp_path):
     time.sleep(0.5)
     left = subprocess.run(["pgrep", "-f", str(deck)], capture_output=True)
     assert left.returncode == 1, "the engine outlived the runner"
+
+
+def test_an_engine_left_running_is_not_joined(tmp_path):
+    """A runner killed with SIGKILL cannot take its engine down: a new run
+    in that directory refuses to start while the old engine's process group
+    (engine.pid) lives, and starts once it is gone."""
+    rundir = tmp_path / "r"
+    rundir.mkdir()
+    orphan = subprocess.Popen(["sleep", "60"], start_new_session=True)
+    (rundir / runner.ENGINE_PID).write_text(f"{orphan.pid}\n")
+    deck = tmp_path / "short.in"
+    deck.write_text("print 'SHORT RESULT: ok 1'\n")
+    try:
+        with pytest.raises(runner.RunError, match="still running"):
+            runner.run(deck, rundir, "lammps", 1, echo=None)
+    finally:
+        orphan.kill()
+        orphan.wait()
+    runner.run(deck, rundir, "lammps", 1, echo=None)
+    assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
 
 
 def make(*args, cwd=REPO):

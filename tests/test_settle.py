@@ -16,7 +16,6 @@ import pytest
 from analysis import contact, settling, structure, trajectory
 from conftest import run_notebook
 
-TOLERANCE = 0.01  # the contact model's default overlap_tol, in D
 
 
 def summarize(rundir):
@@ -72,8 +71,9 @@ def test_energy_decays_to_rest(beds, which):
 def test_peak_overlap_within_tolerance(beds, which):
     D = beds[which]["model"]["D"]
     overlap = beds[which]["overlap"]
-    assert overlap[:, 1].max() < TOLERANCE * D  # disk-disk
-    assert overlap[:, 2].max() < TOLERANCE * D  # disk-wall
+    tolerance = beds[which]["model"]["overlap_tol"] * D   # the deck's own
+    assert overlap[:, 1].max() < tolerance  # disk-disk
+    assert overlap[:, 2].max() < tolerance  # disk-wall
 
 
 def test_elastic_disks_stay_a_hot_gas(beds):

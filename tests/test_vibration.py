@@ -75,6 +75,23 @@ def test_above_gamma_one_the_bed_expands(vibrated):
     assert y.max() < scene["H"] and np.all(y.min(axis=1) > s["floor_y"])
 
 
+def test_the_stationary_floor_cannot_start_a_bed_at_rest(vibrated):
+    """The paper's stationary floor kicks a disk only when the disk's
+    contact with it ends. At Gamma = 8 (omega = 50) a settled bed at rest on
+    it stays at rest (kinetic energy per disk below 1e-4 m g D all along);
+    the same bed stirred to kT = 0.1 at t = 0 is kept fluid by the kicks
+    (kinetic energy above 0.1 m g D in the second half, where a bed left
+    alone would have cooled to rest long before) and expands."""
+    rest, _, model, _ = vibrated("lammps", 4.267, floor="stationary", t_run=0.3)
+    stirred, _, _, _ = vibrated("lammps", 4.267, floor="stationary", t_run=0.3,
+                               kT_start=0.1)
+    mgD = model["m"] * model["g"] * model["D"]
+    assert rest["Gamma"] == pytest.approx(8.0, rel=0.01)
+    assert rest["ke_max"] < 1e-4 * mgD
+    assert stirred["ke_late"] > 0.1 * mgD
+    assert stirred["expansion"] > 0.05
+
+
 def test_engines_agree_on_the_expansion(vibrated):
     """Gamma = 3 on both engines: expansions within 3 points (measured
     22.7% and 23.5%; the spread over seeds is larger, about a fifth of the
@@ -99,16 +116,17 @@ def test_engines_agree_on_the_collision_rate(vibrated):
 def test_highest_omega_keeps_overlaps_and_disks(vibrated, engine):
     """The paper's fastest floor, omega = 3000 with A = 0.1 D (Gamma = 675,
     top speed 9): the stiffness derived from that speed keeps every
-    overlap, sampled every step, below the tolerance of 1% of D (measured
-    0.66% on LAMMPS, 0.57% on LIGGGHTS; 1.3-1.5% before decks/vibrate.in
-    doubled the floor's term for the squeeze of the bottom disk), and
-    every disk stays in the box."""
+    overlap, sampled every step, below the deck's tolerance overlap_tol D
+    (at overlap_tol 0.01 it measured 0.66% of D on LAMMPS, 0.57% on
+    LIGGGHTS; 1.3-1.5% before decks/vibrate.in doubled the floor's term
+    for the squeeze of the bottom disk), and every disk stays in the box."""
     s, traj, model, scene = vibrated(engine, 0.1, 3000.0, t_run=0.05, overlap_every=1)
     assert s["Gamma"] == pytest.approx(675.0, rel=0.01)
     overlap = np.loadtxt(traj.path.parent / "overlap.txt", ndmin=2)
     assert len(overlap) > 0.9 * 0.05 / model["dt"]
-    assert overlap[:, 1].max() < 0.01 * model["D"]
-    assert overlap[:, 2].max() < 0.01 * model["D"]
+    tolerance = model["overlap_tol"] * model["D"]
+    assert overlap[:, 1].max() < tolerance
+    assert overlap[:, 2].max() < tolerance
     assert traj.pos.shape[1] == 900
     x, y = traj.pos[:, :, 0], traj.pos[:, :, 1]
     assert x.min() > 0 and x.max() < scene["L"]
