@@ -266,6 +266,22 @@ def test_silo_on_liggghts(silo):
     check_bookkeeping(silo("liggghts", t_run=0.25))
 
 
+def test_skipped_feeds_keep_every_disk(run_deck):
+    """With the lid only 4 D above the bed, the dilating bed leaves no room
+    for a new row so often that more than two rows' worth of exits wait
+    below the floor; they are parked in rows (before, one row of them ran
+    past the box and create_atoms silently dropped the rest), and every
+    check and frame still holds every disk (beverloo.load checks it)."""
+    rundir = run_deck("silo.in", "lammps", N=1000, width=25, a=10, a_max=10,
+                      t_run=0.3, lid_gap=4)
+    run = beverloo.load(rundir)
+    table = np.loadtxt(rundir / "silo.txt", ndmin=2)
+    assert int(run.result["feed_skipped"]) > 0
+    assert table[:, 2].max() > 2 * run.scene["per_row"]
+    traj = trajectory.read_dump(rundir / "traj.dump")
+    assert np.all((traj.types == 1).sum(axis=1) + (traj.types == 2).sum(axis=1) == run.N)
+
+
 def test_bad_silo_input_is_refused(run_deck):
     cases = (({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
              ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),

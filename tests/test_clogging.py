@@ -11,16 +11,20 @@ SMALL_BED = {"side": 20}  # 400 disks, 12 layers: cheap enough for the tests
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_tap_restarts_a_jammed_hole(shared_run, settled_bed, engine):
-    """A 2 D hole jams even without friction (measured: after 20 disks on
-    LAMMPS, 34 on LIGGGHTS). Tapping the silo (two periods at Gamma = 2)
-    breaks the arch and the flow resumes: more disks leave after the tap,
-    and no disk is lost or counted twice through it."""
+    """A 2 D hole with friction (mu = 0.5) jams: it did in all 20 members of
+    `make clogging` (without friction in only half of them, so that a
+    frictionless bed is no reliable start). Tapping the silo (two periods
+    at Gamma = 2, up to two taps: one tap in about 17 of `make clogging`'s
+    and fig4's left the arch standing) breaks the arch and the flow
+    resumes: more disks leave after the first jam, and no disk is lost or
+    counted twice through it. (Measured: jams after 2 and 3 disks on LAMMPS
+    and LIGGGHTS, 16 and 21 out after the two taps.)"""
     bed = settled_bed(engine, **SMALL_BED)
     rundir = shared_run("hopper.in", engine, requires=[bed], bed=bed / "bed.data",
-                        a=2, n_stirs=1, t_max=1.2, t_quiet=0.1)
+                        a=2, mu=0.5, mu_wall=0.5, n_stirs=2, t_max=1.5, t_quiet=0.1)
     run = hopper.load(rundir)  # checks conservation in every frame
     outcome = clogging.read_outcome(rundir)
-    assert len(outcome.jams) == 1
+    assert 1 <= len(outcome.jams) <= 2
     assert 0 < outcome.jams[0] < 400
     assert outcome.n_out > outcome.jams[0]
     resumed = run.exits.t[outcome.jams[0]:]

@@ -74,9 +74,12 @@ def test_exit_velocity_grows_with_the_hole(discharge):
 @pytest.mark.parametrize("engine", ENGINES)
 def test_conservation(discharge, engine):
     """hopper.load checks every frame: in play + out = N, the parked disks
-    are exactly the logged ones, none twice; here also that disks left."""
+    are exactly the logged ones, none twice; here also that disks left, and
+    that the last frame holds every exit logged before its step (the disks
+    logged at that very step are parked just after it is written)."""
     run = discharge(engine)
-    assert run.out[-1] == len(run.exits) > 200
+    assert len(run.exits) > 200
+    assert run.out[-1] == np.sum(run.exits.step < run.traj.steps[-1])
     assert np.all(np.diff(run.out) >= 0)
     assert np.all(run.exits.t > 0) and np.all(np.diff(run.exits.t) >= 0)
     # every exit crossed the hole itself

@@ -119,7 +119,8 @@ def test_polydisperse_disks_do_not_crystallize(settled_bed):
     """Diameters spread uniformly over D (1 -+ 0.15) (decks/common/disks.in,
     LAMMPS) frustrate the triangular packing: on the small bed (144 disks)
     the crystalline fraction is less than half the monodisperse bed's
-    (measured on 900 disks: 26% against 88%, with 1 ordered layer
+    (measured on 900 disks at the contact model's stiffer default: 26%
+    against 88%, with 1 ordered layer
     against 28), and the diameters span the stated range."""
     small = {"side": 12, "L": 0.4}
     mono = summarize(settled_bed("lammps", **small))

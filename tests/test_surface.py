@@ -83,7 +83,9 @@ def test_active_boundary_of_a_known_wedge():
 def test_real_discharge(shared_run, settled_bed):
     """A 8 D hole with friction mu = 0.5 (the fig3 run, shortened): the dip's
     bottom descends, and the flowing region meets the resting lattice along
-    lines near the lattice's 60 degrees (measured 64-65; band 50-75)."""
+    lines near the lattice's 60 degrees (measured 64-65 at the contact
+    model's stiffer default; in fig3 at the hopper's setting 50 and 62; band
+    50-75)."""
     from analysis import hopper
 
     bed = settled_bed("lammps")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analysis import trajectory, vibration
-from conftest import ENGINES, run_notebook
+from conftest import ENGINES, SEEDS, run_notebook
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -37,14 +37,15 @@ def test_floor_imparts_its_velocity(run_deck, engine, floor, v_in, phase):
 
 @pytest.fixture(scope="module")
 def vibrated(shared_run, settled_bed):
-    """vibrated(engine, A_D, omega, floor, t_run, **variables) ->
+    """vibrated(engine, A_D, omega, floor, t_run, seed, **variables) ->
     (summary, trajectory, model, scene), each run once."""
     cache = {}
 
-    def _run(engine, A_D, omega=50.0, floor="moving", t_run=0.6, **variables):
-        key = (engine, A_D, omega, floor, t_run, tuple(sorted(variables.items())))
+    def _run(engine, A_D, omega=50.0, floor="moving", t_run=0.6, seed=SEEDS[0],
+             **variables):
+        key = (engine, A_D, omega, floor, t_run, seed, tuple(sorted(variables.items())))
         if key not in cache:
-            bed = settled_bed(engine)
+            bed = settled_bed(engine, seed=seed)
             rundir = shared_run("vibrate.in", engine, requires=[bed],
                                 bed=bed / "bed.data", A_D=A_D, omega=omega,
                                 floor=floor, t_run=t_run, **variables)
@@ -63,9 +64,9 @@ def test_below_gamma_one_the_bed_rides_the_floor(vibrated):
 
 
 def test_above_gamma_one_the_bed_expands(vibrated):
-    """Gamma = 3: the bed fluidizes and expands (measured 23%, the centre of
-    mass 39%; the paper reports about 15% for its runs); no disk leaves the
-    box."""
+    """Gamma = 3: the bed fluidizes and expands (measured 10%, the centre of
+    mass 31%; 13% and 36% from the second seed's bed; the paper reports
+    about 15% for its runs); no disk leaves the box."""
     s, traj, model, scene = vibrated("lammps", 1.6)
     assert s["Gamma"] == pytest.approx(3.0, rel=0.01)
     assert s["expansion"] > 0.05
@@ -93,18 +94,21 @@ def test_the_stationary_floor_cannot_start_a_bed_at_rest(vibrated):
 
 
 def test_engines_agree_on_the_expansion(vibrated):
-    """Gamma = 3 on both engines: expansions within 3 points (measured
-    22.7% and 23.5%; the spread over seeds is larger, about a fifth of the
-    expansion (figures/speed_accuracy.json), but each engine's run is
-    deterministic)."""
-    lmp = vibrated("lammps", 1.6)[0]["expansion"]
-    lig = vibrated("liggghts", 1.6)[0]["expansion"]
-    assert abs(lmp - lig) < 0.03, (lmp, lig)
+    """Gamma = 8 (omega = 50, moving floor) on both engines, each averaged
+    over the beds of two settling seeds: expansions within 3 points
+    (measured 34.0% on LAMMPS, 36.0% on LIGGGHTS; one bed to the next moves
+    them by about 1 point). Nearer the onset, at Gamma = 3, one bed to the
+    next moves the expansion by a third (10-16%), so no single pair of runs
+    there can test the engines to a few points."""
+    mean = {e: np.mean([vibrated(e, 4.267, seed=s)[0]["expansion"] for s in SEEDS])
+            for e in ENGINES}
+    assert mean["lammps"] > 0.2
+    assert abs(mean["lammps"] - mean["liggghts"]) < 0.03, mean
 
 
 def test_engines_agree_on_the_collision_rate(vibrated):
     """Gamma = 3: the collision rate per disk from the contacts (z / tc) on
-    both engines agrees within 20% (measured 1142 and 969 per tau; LIGGGHTS
+    both engines agrees within 20% (measured 1003 and 1012 per tau; LIGGGHTS
     counts overlaps with contact/atom/gran, its plain contact/atom would
     add the skin)."""
     lmp = vibrated("lammps", 1.6)[0]["collision_rate_mean"]
