@@ -52,7 +52,8 @@ help:
 	@echo "                   0.5) and avalanche sizes under repeated tapping"
 	@echo "  make speed-accuracy  error against cost over stiffness and dt/tc, per scene"
 	@echo "  make stability-map   stable / inaccurate / unstable over (kn, dt/tc); the guards"
-	@echo "  make beverloo    beyond the paper: the 2D Beverloo law from 2e4-disk silos (BEV_HOLES)"
+	@echo "  make beverloo    beyond the paper: the 2D Beverloo law from 2e4-disk silos (BEV_HOLES,"
+	@echo "                   BEV_SEEDS; BEV_MU=0.5 writes figures/beverloo_mu0.5)"
 	@echo "  make bench       benchmark: settling on LAMMPS gran/hooke, LAMMPS granular and"
 	@echo "                   LIGGGHTS (1 and 2 ranks), and a chute like LAMMPS's bench/in.chute"
 	@echo "  make venv        the Python venv with the pinned LAMMPS wheel"
@@ -343,7 +344,7 @@ BEV_HOLES ?= 5:1.75 7:1.1 10:0.75 14:0.6 20:0.55 30:0.55#  hole [D]:t_run [T]
 BEV_MU    ?= 0#          friction, disk-disk and disk-wall (0.5: frictional)
 BEV_SPC   ?= 10#         steps per contact (deck default 20)
 BEV_VF    ?= 1.5#        vmax_factor (the deck's default)
-BEV_SEEDS ?= $(SEED)#    one run per hole and seed (primes > 10000)
+BEV_SEEDS ?= 15485863 32452843#  one run per hole and seed (primes > 10000)
 
 # runs/beverloo/ENGINE_nN_wWIDTH_aA_tT_muMU_seedSEED_spcS_vfF_npNP: N disks
 # in a silo WIDTH D wide, hole A D, run for T, friction MU (disks and walls),
@@ -363,11 +364,13 @@ bev_time = $(word 2,$(subst :, ,$1))
 beverloo_run = $(RUNS)/beverloo/$(ENGINE)_n$(BEV_N)_w$(BEV_WIDTH)_a$(call bev_hole,$1)_t$(call bev_time,$1)_mu$(BEV_MU)_seed$2_spc$(BEV_SPC)_vf$(BEV_VF)_np$(NP)
 BEV_RUNS := $(foreach s,$(BEV_SEEDS),$(foreach h,$(BEV_HOLES),$(call beverloo_run,$h,$s)))
 
-beverloo: $(FIGURES)/beverloo.png
-$(FIGURES)/beverloo.png: scripts/beverloo.py $(wildcard analysis/*.py) \
+# figures/beverloo (frictionless) or figures/beverloo_muMU
+BEV_STEM := beverloo$(if $(filter-out 0,$(BEV_MU)),_mu$(BEV_MU))
+beverloo: $(FIGURES)/$(BEV_STEM).png
+$(FIGURES)/$(BEV_STEM).png: scripts/beverloo.py $(wildcard analysis/*.py) \
                          $(addsuffix /done.json,$(BEV_RUNS)) \
-                         $(call inputs_stamp,beverloo,$(BEV_RUNS))
-	$(PY) scripts/beverloo.py $(FIGURES)/beverloo $(BEV_RUNS)
+                         $(call inputs_stamp,$(BEV_STEM),$(BEV_RUNS))
+	$(PY) scripts/beverloo.py $(FIGURES)/$(BEV_STEM) $(BEV_RUNS)
 
 figures: contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging speed-accuracy stability-map
 
