@@ -53,7 +53,7 @@ help:
 	@echo "  make speed-accuracy  error against cost over stiffness and dt/tc, per scene"
 	@echo "  make stability-map   stable / inaccurate / unstable over (kn, dt/tc); the guards"
 	@echo "  make beverloo    beyond the paper: the 2D Beverloo law from 2e4-disk silos (BEV_HOLES,"
-	@echo "                   BEV_SEEDS; BEV_MU=0.5 writes figures/beverloo_mu0.5)"
+	@echo "                   BEV_SEEDS; BEV_MU=0.5 writes figures/beverloo_mu0p5)"
 	@echo "  make bench       benchmark: settling on LAMMPS gran/hooke, LAMMPS granular and"
 	@echo "                   LIGGGHTS (1 and 2 ranks), and a chute like LAMMPS's bench/in.chute"
 	@echo "  make venv        the Python venv with the pinned LAMMPS wheel"
@@ -364,8 +364,9 @@ bev_time = $(word 2,$(subst :, ,$1))
 beverloo_run = $(RUNS)/beverloo/$(ENGINE)_n$(BEV_N)_w$(BEV_WIDTH)_a$(call bev_hole,$1)_t$(call bev_time,$1)_mu$(BEV_MU)_seed$2_spc$(BEV_SPC)_vf$(BEV_VF)_np$(NP)
 BEV_RUNS := $(foreach s,$(BEV_SEEDS),$(foreach h,$(BEV_HOLES),$(call beverloo_run,$h,$s)))
 
-# figures/beverloo (frictionless) or figures/beverloo_muMU
-BEV_STEM := beverloo$(if $(filter-out 0,$(BEV_MU)),_mu$(BEV_MU))
+# figures/beverloo (frictionless) or figures/beverloo_muMU (0.5 -> 0p5: a
+# dot would read as the file's suffix)
+BEV_STEM := beverloo$(if $(filter-out 0,$(BEV_MU)),_mu$(subst .,p,$(BEV_MU)))
 beverloo: $(FIGURES)/$(BEV_STEM).png
 $(FIGURES)/$(BEV_STEM).png: scripts/beverloo.py $(wildcard analysis/*.py) \
                          $(addsuffix /done.json,$(BEV_RUNS)) \
