@@ -492,10 +492,9 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float) -> dict:
             }
             if kn_floor:
                 entry["kn_floor"] = kn_floor
-            for name, base in (("default", reference),):
-                if cheapest and base and base["cost_s_per_tau"]:
-                    entry[f"speedup_over_{name}"] = base["cost_s_per_tau"] / cheapest["cost_s_per_tau"]
-                    entry[f"step_ratio_over_{name}"] = base["steps_per_tau"] / cheapest["steps_per_tau"]
+            if cheapest and reference and reference["cost_s_per_tau"]:
+                entry["speedup_over_default"] = reference["cost_s_per_tau"] / cheapest["cost_s_per_tau"]
+                entry["step_ratio_over_default"] = reference["steps_per_tau"] / cheapest["steps_per_tau"]
             out[f"{scene}" if engine == "lammps" else f"{scene} ({engine})"] = entry
     return {k: out[k] for k in sorted(out, key=lambda k: list(OBSERVABLES).index(k.split()[0]))}
 
