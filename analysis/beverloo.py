@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from .settling import read_columns
-from .trajectory import TextDump, read_text_dump
+from .trajectory import DataError, TextDump, read_text_dump
 
 
 # ---- readers -------------------------------------------------------------
@@ -341,8 +341,8 @@ class SiloRun:
 
 
 def load(rundir: str | Path) -> SiloRun:
-    """Read a finished silo run and check its bookkeeping (AssertionError
-    otherwise): N disks at every check, disks out = disks fed back + disks
+    """Read a finished silo run and check its bookkeeping (DataError naming
+    the file otherwise): N disks at every check, disks out = disks fed back + disks
     parked at every check, each exit logged once, and the deck's totals
     equal to its logs."""
     from . import contact, hopper
@@ -358,18 +358,18 @@ def load(rundir: str | Path) -> SiloRun:
     log = read_silo_log(rundir / "silo.txt")
     N = int(result["N_disks"])
     if len(exits) != int(result["n_out"]) or int(log["n_out"][-1]) != len(exits):
-        raise AssertionError(f"{rundir}: {len(exits)} exits logged, the deck "
-                             f"counted {result['n_out']}")
+        raise DataError(f"{rundir / 'exits.dump'}: {len(exits)} exits logged, the deck "
+                        f"counted {result['n_out']}")
     if len(np.unique(exits.id)) != len(exits):
-        raise AssertionError(f"{rundir}: a disk was logged as leaving twice")
+        raise DataError(f"{rundir / 'exits.dump'}: a disk was logged as leaving twice")
     bad = np.flatnonzero(log["n_disks"] != N)
     if bad.size or int(result["n_final"]) != N:
-        raise AssertionError(f"{rundir}: {bad.size} checks did not hold N = {N} "
-                             f"disks" + (f" (first at t = {log['t'][bad[0]]})" if bad.size else ""))
+        raise DataError(f"{rundir / 'silo.txt'}: {bad.size} checks did not hold N = {N} "
+                        f"disks" + (f" (first at t = {log['t'][bad[0]]})" if bad.size else ""))
     if np.any(log["n_out"] != log["n_inserted"] + log["n_parked"]):
-        raise AssertionError(f"{rundir}: exits != disks fed back + disks parked")
+        raise DataError(f"{rundir / 'silo.txt'}: exits != disks fed back + disks parked")
     if np.any(np.cumsum(log["n_exit"]) != log["n_out"]):
-        raise AssertionError(f"{rundir}: the exits per check do not add up")
+        raise DataError(f"{rundir / 'silo.txt'}: the exits per check do not add up")
     return SiloRun(rundir, record, model, scene, result, exits, log,
                    read_overlap_log(rundir / "overlap.txt"),
                    read_text_dump(rundir / "outlet.dump"))

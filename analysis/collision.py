@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .trajectory import Trajectory, TrajectoryError
+from .trajectory import Trajectory, DataError
 
 
 @dataclass(frozen=True)
@@ -37,12 +37,12 @@ def _crossings(t: np.ndarray, overlap: np.ndarray) -> tuple[float, float]:
     """Times where the overlap turns positive and back, interpolated."""
     inside = np.flatnonzero(overlap > 0)
     if inside.size == 0:
-        raise TrajectoryError("the disks never touched")
+        raise DataError("the disks never touched")
     first, last = inside[0], inside[-1]
     if first == 0 or last == len(t) - 1:
-        raise TrajectoryError("the contact is not inside the trajectory")
+        raise DataError("the contact is not inside the trajectory")
     if np.any(overlap[first:last + 1] <= 0):
-        raise TrajectoryError("more than one contact in one collision")
+        raise DataError("more than one contact in one collision")
 
     def zero(k0, k1):
         return t[k0] - overlap[k0] * (t[k1] - t[k0]) / (overlap[k1] - overlap[k0])
@@ -57,7 +57,7 @@ def measure(traj: Trajectory, kind: str, copies: int, dt: float) -> list[Collisi
     """
     expected = copies * (2 if kind == "pair" else 1)
     if traj.n_atoms != expected:
-        raise TrajectoryError(f"{traj.path}: {traj.n_atoms} disks, expected "
+        raise DataError(f"{traj.path}: {traj.n_atoms} disks, expected "
                               f"{expected} for {copies} {kind} collisions")
     t = (traj.steps - traj.steps[0]) * dt
     out = []

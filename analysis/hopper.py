@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .trajectory import Trajectory, TrajectoryError, read_text_dump
+from .trajectory import Trajectory, DataError, read_text_dump
 
+IN_PLAY = 1  # the type of a disk in play
 PARKED = 2  # the type of a disk taken out of play
 
 
@@ -71,10 +72,10 @@ def exits_at_crossing(log: np.ndarray, dt: float, g: float,
     """
     step, ids, x, y, vx, vy = log.T
     if np.any(y >= 0):
-        raise TrajectoryError("an exit was logged above the hole's plane")
+        raise DataError("an exit was logged above the hole's plane")
     if free_fall:
         if np.any(vy >= 0):
-            raise TrajectoryError("an exit log row is not falling (vy >= 0)")
+            raise DataError("an exit log row is not falling (vy >= 0)")
         disc = vy**2 + 2.0 * g * y
         held = disc < 0
         s = y / vy
@@ -88,24 +89,33 @@ def exits_at_crossing(log: np.ndarray, dt: float, g: float,
                  (vy + g * s)[order])
 
 
-def check_conservation(traj: Trajectory, exits: Exits) -> np.ndarray:
-    """Disks in play + disks exited = N in every frame, and the parked disks
-    are exactly those logged by then, each once. Returns (F,) disks out."""
-    if len(np.unique(exits.id)) != len(exits):
-        raise AssertionError("a disk was logged as leaving more than once")
+def check_conservation(traj: Trajectory, exits: Exits, exit_log: Path) -> np.ndarray:
+    """Every disk is in play or parked in every frame, and the parked disks
+    are exactly those logged as leaving by then, each logged once. Returns
+    (F,) disks out; DataError naming the file that disagrees."""
+    ids, counts = np.unique(exits.id, return_counts=True)
+    if np.any(counts > 1):
+        raise DataError(f"{exit_log}: disk {ids[counts > 1][0]} is logged as leaving "
+                        "more than once")
+    other = ~np.isin(traj.types, (IN_PLAY, PARKED))
+    if other.any():
+        k = int(np.argmax(other.any(axis=1)))
+        raise DataError(f"{traj.path}: frame at step {traj.steps[k]} holds disks of type "
+                        f"{sorted(set(traj.types[k][other[k]].tolist()))}, neither in play "
+                        f"({IN_PLAY}) nor parked ({PARKED})")
     out = np.empty(traj.n_frames, dtype=int)
     for k in range(traj.n_frames):
-        parked = set(traj.ids[traj.types[k] == PARKED])
+        parked = set(traj.ids[traj.types[k] == PARKED].tolist())
         # a frame written at a logging step precedes that step's parking
-        logged = set(exits.id[exits.step < traj.steps[k]])
+        logged = set(exits.id[exits.step < traj.steps[k]].tolist())
         if parked != logged:
-            raise AssertionError(
-                f"frame at step {traj.steps[k]}: {len(parked)} disks parked, "
-                f"{len(logged)} logged as leaving")
+            unlogged, unparked = sorted(parked - logged), sorted(logged - parked)
+            raise DataError(
+                f"{exit_log}: at the frame of step {traj.steps[k]} of {traj.path.name}, "
+                f"{len(unlogged)} parked disks were never logged as leaving "
+                f"{unlogged[:3]} and {len(unparked)} logged disks are not parked "
+                f"{unparked[:3]}: the exit log is cut or the run lost disks")
         out[k] = len(parked)
-    in_play = (traj.types == 1).sum(axis=1)
-    if np.any(in_play + out != traj.n_atoms):
-        raise AssertionError("disks in play + disks out != N")
     return out
 
 
@@ -265,14 +275,14 @@ class HopperRun:
 
 def load(rundir: str | Path) -> HopperRun:
     """Read a finished hopper run and check that no disk was lost or logged
-    twice (raises AssertionError otherwise)."""
+    twice (raises DataError otherwise)."""
     from . import contact
     from .trajectory import load_run, read_printed, read_printed_lines
 
     record, traj = load_run(rundir)
     try:
         model = contact.read_contact_model(rundir)
-    except TrajectoryError:  # decks/fluid_hopper.in: a Lennard-Jones liquid
+    except DataError:  # decks/fluid_hopper.in: a Lennard-Jones liquid
         model = read_printed(rundir, "FLUID MODEL")
     scene = read_printed(rundir, "HOPPER PARAMETERS")
     result = read_printed(rundir, "HOPPER RESULT")
@@ -280,10 +290,10 @@ def load(rundir: str | Path) -> HopperRun:
     exits = exits_at_crossing(read_exit_log(Path(rundir) / "exits.dump"),
                               model["dt"], model["g"],
                               free_fall=bool(model.get("free_fall", 1)) and not tapped)
-    out = check_conservation(traj, exits)
+    out = check_conservation(traj, exits, Path(rundir) / "exits.dump")
     if int(result["n_out"]) != len(exits):
-        raise AssertionError(f"{rundir}: the deck counted {result['n_out']} "
-                             f"disks out, the exit log holds {len(exits)}")
+        raise DataError(f"{Path(rundir) / 'exits.dump'}: holds {len(exits)} exits, but the "
+                        f"run's HOPPER RESULT counts {int(result['n_out'])} disks out")
     t = (traj.steps - traj.steps[0]) * model["dt"]
     return HopperRun(Path(rundir), record, model, scene, result, traj, exits, t, out)
 

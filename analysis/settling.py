@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import structure
-from .trajectory import Trajectory, TrajectoryError
+from .trajectory import Trajectory, DataError
 
 WALL_MARGIN = 2.0  # disks within this many D of a side wall are left out of
                    # the bottom density: the box is not a whole number of D
@@ -22,15 +22,15 @@ def read_columns(path: str | Path, n_columns: int) -> np.ndarray:
     """(rows, n_columns) of a whitespace table with a # header line."""
     path = Path(path)
     if not path.is_file():
-        raise TrajectoryError(f"{path}: missing file")
+        raise DataError(f"{path}: missing file")
     try:
         data = np.loadtxt(path, comments="#", ndmin=2)
     except ValueError as err:  # a ragged last line: the writer was cut off
-        raise TrajectoryError(f"{path}: unreadable table (truncated?): {err}") from err
+        raise DataError(f"{path}: unreadable table (truncated?): {err}") from err
     if data.size == 0:
-        raise TrajectoryError(f"{path}: empty file")
+        raise DataError(f"{path}: empty file")
     if data.shape[1] != n_columns:
-        raise TrajectoryError(f"{path}: {data.shape[1]} columns, expected "
+        raise DataError(f"{path}: {data.shape[1]} columns, expected "
                               f"{n_columns} (truncated?)")
     return data
 

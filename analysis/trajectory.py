@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 
 
-class TrajectoryError(Exception):
-    """A trajectory or run record is missing, unfinished or truncated."""
+class DataError(Exception):
+    """A file a run wrote is missing, unfinished, truncated or malformed;
+    the message names the file and what is wrong with it."""
 
 
 @dataclass(frozen=True)
@@ -68,15 +69,15 @@ def _scan_headers(path: Path) -> tuple[int, np.ndarray]:
                 if natoms is None:
                     natoms = n
                 elif n != natoms:
-                    raise TrajectoryError(
+                    raise DataError(
                         f"{path}: frame {frames} has {n} atoms, the first "
                         f"had {natoms}; every frame must hold every disk")
                 frames += 1
     if natoms is None:
-        raise TrajectoryError(f"{path}: empty trajectory (no frame)")
+        raise DataError(f"{path}: empty trajectory (no frame)")
     per_frame = 9 + natoms
     if lines != frames * per_frame or len(lower) != frames:
-        raise TrajectoryError(
+        raise DataError(
             f"{path}: truncated trajectory: {lines} lines for {frames} "
             f"frames of {natoms} atoms (expected {frames * per_frame})")
     return natoms, np.array(lower)
@@ -88,7 +89,7 @@ def read_dump(path: str | Path) -> Trajectory:
 
     path = Path(path)
     if not path.is_file():
-        raise TrajectoryError(f"{path}: missing trajectory file")
+        raise DataError(f"{path}: missing trajectory file")
     _, lower = _scan_headers(path)
     n_frames = len(lower)
     with warnings.catch_warnings():
@@ -98,7 +99,7 @@ def read_dump(path: str | Path) -> Trajectory:
                                 additional_columns=["radius", "type"])
     traj = universe.trajectory
     if len(traj) != n_frames:
-        raise TrajectoryError(f"{path}: MDAnalysis sees {len(traj)} frames, "
+        raise DataError(f"{path}: MDAnalysis sees {len(traj)} frames, "
                               f"the file holds {n_frames}")
     steps = np.empty(n_frames, dtype=np.int64)
     n = universe.atoms.n_atoms
@@ -116,19 +117,68 @@ def read_dump(path: str | Path) -> Trajectory:
     return Trajectory(path, steps, ids, pos, vel, radius, types)
 
 
+def read_json(path: Path) -> dict:
+    """A JSON record the runner or the workflow wrote, or DataError."""
+    try:
+        return json.loads(Path(path).read_text())
+    except json.JSONDecodeError as err:
+        raise DataError(f"{path}: not whole JSON ({err.msg} at line {err.lineno})") from None
+    except OSError as err:
+        raise DataError(f"{path}: cannot read it ({err.strerror})") from None
+
+
 def read_run(rundir: str | Path) -> dict:
-    """The runner's record of a finished run; refuses unfinished runs."""
+    """The runner's record of a finished run (done.json), with `inputs`:
+    the value of every input the run had (params.json's when the workflow
+    made it, else the variables it was given). Refuses an unfinished run
+    and one whose failure was recorded (a sweep's probe)."""
     done = Path(rundir) / "done.json"
     if not done.is_file():
-        raise TrajectoryError(f"{rundir}: the run has not finished "
-                              "(no done.json); its outputs may be partial")
-    return json.loads(done.read_text())
+        raise DataError(f"{rundir}: the run has not finished "
+                        "(no done.json); its outputs may be partial")
+    record = read_json(done)
+    if record.get("failed"):
+        raise DataError(f"{rundir}: the run failed: {record['failed'].splitlines()[0]}")
+    params = Path(rundir) / "params.json"
+    record["inputs"] = (read_json(params)["values"] if params.is_file()
+                        else dict(record.get("variables", {})))
+    return record
+
+
+def final_step(rundir: str | Path) -> int | None:
+    """The step the engine ended at: the first column of the thermo line
+    it prints at the end of its last run command (every deck's thermo_style
+    starts with step), or None if screen.log has no run."""
+    screen = Path(rundir) / "screen.log"
+    if not screen.is_file():
+        return None
+    lines = screen.read_text(errors="replace").splitlines()
+    loops = [k for k, line in enumerate(lines) if line.startswith("Loop time of")]
+    if not loops:
+        return None
+    for line in reversed(lines[:loops[-1]]):
+        words = line.split()
+        if words and words[0].isdigit():
+            return int(words[0])
+    return None
 
 
 def load_run(rundir: str | Path) -> tuple[dict, Trajectory]:
-    """The record and trajectory of a finished run."""
+    """The record and trajectory of a finished run. A trajectory cut at a
+    frame boundary is whole as a file, so its last frame is checked against
+    the step the engine ended at: frames every N steps end at the last
+    multiple of N."""
     record = read_run(rundir)
-    return record, read_dump(Path(rundir) / "traj.dump")
+    traj = read_dump(Path(rundir) / "traj.dump")
+    end = final_step(rundir)
+    if end is not None and traj.n_frames >= 2:
+        every = int(np.min(np.diff(traj.steps)))
+        expected = end - end % every if every > 0 else end
+        if traj.steps[-1] < expected:
+            raise DataError(f"{traj.path}: traj.dump ends at step {traj.steps[-1]}, but the "
+                            f"run went on to step {end} (frames every {every} steps): "
+                            "the trajectory was cut")
+    return record, traj
 
 
 def read_printed_lines(rundir: str | Path, tag: str) -> list[str]:
@@ -136,7 +186,7 @@ def read_printed_lines(rundir: str | Path, tag: str) -> list[str]:
     screen.log, in order (none: an empty list)."""
     screen = Path(rundir) / "screen.log"
     if not screen.is_file():
-        raise TrajectoryError(f"{screen}: missing engine output")
+        raise DataError(f"{screen}: missing engine output")
     return [line.split(":", 1)[1].strip()
             for line in screen.read_text(errors="replace").splitlines()
             if line.startswith(f"{tag}:")]
@@ -146,7 +196,7 @@ def read_printed_text(rundir: str | Path, tag: str) -> str:
     """What a deck printed after "TAG:" on the first such line of screen.log."""
     lines = read_printed_lines(rundir, tag)
     if not lines:
-        raise TrajectoryError(f"{Path(rundir) / 'screen.log'}: no {tag} line")
+        raise DataError(f"{Path(rundir) / 'screen.log'}: no {tag} line")
     return lines[0]
 
 
@@ -189,34 +239,34 @@ def read_text_dump(path: str | Path, what: str = "dump",
                    allow_empty: bool = False) -> TextDump:
     """Read a LAMMPS-style text dump frame by frame; a frame cut off by a
     killed run, or columns that change between frames, are refused with a
-    TrajectoryError naming `what`. An empty file is an error unless
+    DataError naming `what`. An empty file is an error unless
     allow_empty (an exit log of a run with no exit)."""
     path = Path(path)
     if not path.is_file():
-        raise TrajectoryError(f"{path}: missing {what}")
+        raise DataError(f"{path}: missing {what}")
     lines = path.read_text().splitlines()
     steps, counts, body, names = [], [], [], None
     k = 0
     while k < len(lines):
         if lines[k] != "ITEM: TIMESTEP" or k + 9 > len(lines):
-            raise TrajectoryError(f"{path}: truncated or malformed {what} at "
+            raise DataError(f"{path}: truncated or malformed {what} at "
                                   f"line {k + 1}")
         n = int(lines[k + 3])
         cols = lines[k + 8].split()[2:]
         if names is None:
             names = cols
         elif cols != names:
-            raise TrajectoryError(f"{path}: columns change at line {k + 9}")
+            raise DataError(f"{path}: columns change at line {k + 9}")
         rows = lines[k + 9:k + 9 + n]
         if len(rows) != n:
-            raise TrajectoryError(f"{path}: truncated {what}: the frame at step "
+            raise DataError(f"{path}: truncated {what}: the frame at step "
                                   f"{lines[k + 1]} holds {len(rows)} of {n} rows")
         steps.append(int(lines[k + 1]))
         counts.append(n)
         body.extend(rows)
         k += 9 + n
     if names is None and not allow_empty:
-        raise TrajectoryError(f"{path}: empty {what}")
+        raise DataError(f"{path}: empty {what}")
     names = names or []
     table = np.loadtxt(body, ndmin=2) if body else np.empty((0, len(names)))
     frame = np.repeat(np.arange(len(steps)), counts)

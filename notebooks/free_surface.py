@@ -22,21 +22,27 @@
 
 # %%
 import os
-import sys
 from pathlib import Path
 
 import matplotlib
 import numpy as np
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
+
+from workflow import figures
+from analysis import hopper, structure, surface
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
-sys.path.insert(0, str(REPO))
-from analysis import hopper, structure, surface  # noqa: E402
+
+
+def figure_run(name, k):
+    """Run k of a figure, at the defaults (the figure's plan names it)."""
+    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
+
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", REPO / "runs/arch/lammps_s30_e0.95_g40_seed15485863_a8_mu0.5_np1"))
+    "HOPPER_RUN", figure_run("fig3", 0)))
 run = hopper.load(rundir)
 D, L, g = run.model["D"], run.scene["L"], run.model["g"]
 print(f"hole {run.a:g} D, mu = {run.model['mu']:g}, {len(run.exits)} of "

@@ -23,21 +23,27 @@
 
 # %%
 import os
-import sys
 from pathlib import Path
 
 import matplotlib
 import numpy as np
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
+
+from workflow import figures
+from analysis import hopper, structure
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
-sys.path.insert(0, str(REPO))
-from analysis import hopper, structure  # noqa: E402
+
+
+def figure_run(name, k):
+    """Run k of a figure, at the defaults (the figure's plan names it)."""
+    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
+
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", REPO / "runs/hopper/lammps_s30_e0.95_g40_seed15485863_a10_np1"))
+    "HOPPER_RUN", figure_run("fig5", 0)))
 
 # %% [markdown]
 # ## Loading checks conservation

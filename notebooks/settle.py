@@ -23,22 +23,28 @@
 
 # %%
 import os
-import sys
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
+
+from workflow import figures
+from analysis import contact, settling, structure, trajectory
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
-sys.path.insert(0, str(REPO))
-from analysis import contact, settling, structure, trajectory  # noqa: E402
+
+
+def figure_run(name, k):
+    """Run k of a figure, at the defaults (the figure's plan names it)."""
+    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
+
 
 settled_dir = Path(os.environ.get(
-    "SETTLED_RUN", REPO / "runs/settle/lammps_s30_e0.95_t6_seed15485863_np1"))
+    "SETTLED_RUN", figure_run("settle", 0)))
 elastic_dir = Path(os.environ.get(
-    "ELASTIC_RUN", REPO / "runs/settle/lammps_s30_e1_t1_seed15485863_np1"))
+    "ELASTIC_RUN", figure_run("settle", 1)))
 
 # %% [markdown]
 # ## The run and its contact model

@@ -18,21 +18,26 @@
 
 # %%
 import os
-import sys
 from pathlib import Path
 
 import matplotlib
 import numpy as np
 
 matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
+
+from workflow import figures
+from analysis import vibration
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
-sys.path.insert(0, str(REPO))
-from analysis import vibration  # noqa: E402
 
-rundir = Path(os.environ.get("VIBRATE_RUN", REPO / "runs/vibrate/"
-              "lammps_s30_e0.97_g40_seed15485863_a0.1_w3000_stationary_h2_t0.5_kT1.4_np1"))
+
+def figure_run(name, k):
+    """Run k of a figure, at the defaults (the figure's plan names it)."""
+    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
+
+
+rundir = Path(os.environ.get("VIBRATE_RUN", figure_run("fig7", 0)))
 s, traj, model, scene = vibration.load(rundir)
 D, L, H = model["D"], scene["L"], scene["H"]
 print(f"{scene['floor']} floor: A = {scene['A_D']:g} D, omega = {scene['omega']:g}, "

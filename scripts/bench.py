@@ -32,10 +32,9 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import trajectory  # noqa: E402
-from scripts import figio  # noqa: E402
-from scripts import run as runner  # noqa: E402
+from analysis import trajectory
+from scripts import figio
+from scripts import run as runner
 
 LOOP = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps "
                   r"with (\d+) atoms")
@@ -90,7 +89,7 @@ def loop_lines(rundir: Path) -> list[tuple[float, int, int]]:
         if m := LOOP.search(line):
             out.append((float(m.group(1)), int(m.group(3)), int(m.group(4))))
     if not out:
-        raise trajectory.TrajectoryError(f"{rundir}: no Loop time line")
+        raise trajectory.DataError(f"{rundir}: no Loop time line")
     return out
 
 

@@ -1,11 +1,11 @@
 """Figure `beverloo` (issue 9): the 2D Beverloo flow-rate law from
 constant-head silos (decks/silo.in).
 
-    python scripts/beverloo.py FIGURES/beverloo SILO_RUN ... [--skip-scale S]
+    python -m scripts.beverloo FIGURES/beverloo SILO_RUN ...
 
 Each SILO_RUN is a finished run directory; runs of the same hole (seeds)
 are pooled. The steady window of a run is [t_skip, t_end) with
-t_skip = min(S sqrt(A/g), t_end/2), A = a D (S = --skip-scale, default 3:
+t_skip = min(S sqrt(A/g), t_end/2), A = a D (S = SKIP_SCALE = 3:
 the flow out of the fresh crystalline bed settled within about
 sqrt(A/g) in small silos, a = 8-16 D); the JSON keeps the rates of each
 window's two halves, to judge that it was steady. Panels: (a) flow rate W against the hole width a
@@ -27,9 +27,32 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import beverloo, trajectory  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import beverloo, trajectory
+from scripts import figio
+from workflow.figures import Figure, Plan
+
+# 20 175 disks in a silo 80 D wide: the holes' run lengths [T], long enough
+# for a steady window after the start-up
+T_RUN = {5: 1.75, 7: 1.1, 10: 0.75, 14: 0.6, 20: 0.55, 30: 0.55}
+SILO = {"N": 20000, "width": 80, "steps_per_contact": 10}
+SKIP_SCALE = 3.0
+
+
+def t_run(a: float) -> float:
+    """A hole's run length: the table's, or interpolated in log a."""
+    holes = sorted(T_RUN)
+    return float(f"{np.interp(np.log(a), np.log(holes), [T_RUN[h] for h in holes]):.3g}")
+
+
+def plan(settings: dict) -> list[Plan]:
+    return [Plan("silo", {**SILO, "a": a, "t_run": t_run(a), "seed": seed})
+            for seed in settings["seeds"] for a in settings["holes"]]
+
+
+FIGURE = Figure("beverloo", "beverloo", plan, settings={
+    "holes": tuple(float(h) for h in T_RUN), "seeds": (15485863, 32452843)},
+    description="beyond the paper: the 2D Beverloo law from 2e4-disk silos "
+                "(HOLES, SEEDS; MU=0.5 for the frictional silo)")
 
 N_BLOCKS = 10
 
@@ -102,7 +125,7 @@ def fit_or_none(a, W, W_err, n_b, g, D, exponent):
         return None
 
 
-def main(stem: str, rundirs: list[str], skip_scale: float) -> None:
+def main(stem: str, rundirs: list[str], skip_scale: float = SKIP_SCALE) -> None:
     by_hole = defaultdict(list)
     for d in rundirs:
         run = beverloo.load(d)
@@ -231,10 +254,4 @@ def main(stem: str, rundirs: list[str], skip_scale: float) -> None:
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("stem")
-    parser.add_argument("rundirs", nargs="+")
-    parser.add_argument("--skip-scale", type=float, default=3.0,
-                        help="the steady window starts at this many sqrt(A/g)")
-    args = parser.parse_args()
-    main(args.stem, args.rundirs, args.skip_scale)
+    figio.cli(main)

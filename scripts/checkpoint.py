@@ -150,6 +150,22 @@ def remove(rundir: Path) -> None:
         f.unlink()
 
 
+def resumable(rundir: Path, signature: dict) -> bool:
+    """Whether RUNDIR holds a whole checkpoint of an attempt with this
+    signature (deck, engine, variables)."""
+    rundir = Path(rundir)
+    try:
+        previous = json.loads((rundir / ATTEMPT).read_text())
+    except (FileNotFoundError, json.JSONDecodeError):
+        return False
+    if previous != signature:
+        return False
+    try:
+        return read(rundir) is not None
+    except CheckpointError:
+        return False
+
+
 def prepare(rundir: Path, signature: dict) -> dict | None:
     """Before a run: the checkpoint to resume from (its outputs cut back to
     it), or None after clearing any checkpoint of another attempt. The

@@ -1,11 +1,14 @@
 """Figure `clogging`: how often a hole jams, and the avalanches between jams.
 
-    python scripts/clogging.py FIGURES/clogging N_LIMIT CLOG_RUN... -- STIR_RUN...
+    python -m scripts.clogging FIGURES/clogging RUN...
 
-CLOG_RUNs are decks/hopper.in runs (an ensemble per hole width and
-friction); a run counts as jammed if its flow stopped before N_LIMIT disks
-were out. STIR_RUNs are runs tapped after each jam: their avalanche sizes
-(disks out between two jams) are pooled.
+The runs are decks/hopper.in runs. Those without taps (n_stirs 0) form an
+ensemble per hole width and friction; a run counts as jammed if its flow
+stopped before n_stop disks were out. Those tapped after each jam
+(n_stirs > 0) give avalanche sizes (disks out between two jams), pooled.
+Each ensemble member settles its own polydisperse bed (dispersity PD,
+drawn with the member's seed, settled without friction) of SIDE^2 disks
+(about 12 layers, so that SEEDS runs per hole and friction stay affordable).
 """
 from __future__ import annotations
 
@@ -16,14 +19,60 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import clogging, trajectory  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import clogging, trajectory
+from scripts import figio
+from workflow.figures import Figure, Plan
+
+# ensemble members end jammed or once N_STOP disks are out
+MEMBER = {"n_stop": 50, "t_max": 3, "t_quiet": 0.1}
+TAPPED = {"t_max": 6, "t_quiet": 0.1}
+BED = {"side": 20, "dispersity": 0.15}
+
+
+def primes(n: int, start: int = 100003) -> list[int]:
+    """The first n primes from `start` on (LIGGGHTS wants prime seeds): one
+    per ensemble member."""
+    out, p = [], start
+    while len(out) < n:
+        if all(p % d for d in range(3, int(p ** 0.5) + 1, 2)):
+            out.append(p)
+        p += 2
+    return out
+
+
+def member(seed: int, params: dict) -> Plan:
+    bed = {f"bed.{k}": v for k, v in BED.items()}
+    return Plan("hopper", {**params, **bed, "bed.seed": seed, "bed.dispersity_seed": seed},
+                frozenset({"bed.mu", "bed.mu_wall"}))
+
+
+def plan(settings: dict) -> list[Plan]:
+    seeds = primes(settings["seeds"])
+    out = [member(s, {**MEMBER, "a": a, "mu": mu, "mu_wall": mu})
+           for mu in settings["mus"] for a in settings["holes"] for s in seeds]
+    out += [member(s, {**TAPPED, "a": settings["stir_hole"], "mu": settings["stir_mu"],
+                       "mu_wall": settings["stir_mu"], "n_stirs": settings["stir_max"]})
+            for s in seeds[:settings["stir_seeds"]]]
+    return out
+
+
+FIGURE = Figure("clogging", "studies", plan, settings={
+    "holes": (2.0, 3.0, 4.0, 5.0, 6.0, 7.0), "mus": (0.0, 0.5), "seeds": 20,
+    "stir_hole": 3.0, "stir_mu": 0.5, "stir_seeds": 2, "stir_max": 12},
+    description="jamming probability against the hole (SEEDS members, mu 0 and 0.5) "
+                "and avalanche sizes under repeated tapping")
 
 COLOURS = {0.0: "#1f77b4", 0.5: "#d62728"}
 
 
-def main(stem: str, n_limit: int, clog_runs: list[str], stir_runs: list[str]) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    tapped = {d: int(trajectory.read_run(d)["inputs"]["n_stirs"]) > 0 for d in rundirs}
+    clog_runs = [d for d in rundirs if not tapped[d]]
+    stir_runs = [d for d in rundirs if tapped[d]]
+    limits = {int(trajectory.read_run(d)["inputs"]["n_stop"]) for d in clog_runs}
+    if len(limits) > 1:
+        raise trajectory.DataError(f"the ensemble members end at different n_stop: {limits}")
+    n_limit = limits.pop() if limits else 0
     ensembles = defaultdict(list)
     records = []
     for d in clog_runs:
@@ -96,6 +145,4 @@ def main(stem: str, n_limit: int, clog_runs: list[str], stir_runs: list[str]) ->
 
 
 if __name__ == "__main__":
-    args = sys.argv[3:]
-    split = args.index("--") if "--" in args else len(args)
-    main(sys.argv[1], int(sys.argv[2]), args[:split], args[split + 1:])
+    figio.cli(main)

@@ -1,6 +1,6 @@
 """Figure `fig1` (paper fig 1): a fluid drains like Torricelli, grains do not.
 
-    python scripts/fig1.py FIGURES/fig1 GRANULAR_RUN FLUID_RUN
+    python -m scripts.fig1 FIGURES/fig1 GRANULAR_RUN FLUID_RUN
 
 GRANULAR_RUN is a decks/hopper.in run, FLUID_RUN a decks/fluid_hopper.in run
 (a Lennard-Jones liquid in a box of the same shape). Panels: (a) exit
@@ -18,9 +18,19 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import hopper  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import hopper
+from scripts import figio
+from workflow.figures import ALL_PINNED, Figure, Plan
+
+
+def plan(settings: dict) -> list[Plan]:
+    """The 10 D discharge of fig 5, and the Lennard-Jones liquid (its own
+    units and engine: no setting of the disks applies to it)."""
+    return [Plan("hopper", {"a": 10}), Plan("fluid", {}, ALL_PINNED)]
+
+
+FIGURE = Figure("fig1", "paper", plan,
+                description="a Lennard-Jones liquid drains like Torricelli, grains do not")
 
 N_BINS = 8
 
@@ -44,7 +54,8 @@ def depth_curve(run: hopper.HopperRun) -> dict:
             "h0": h0, "v0": v0, "t_half": t_half, "summary": summary}
 
 
-def main(stem: str, granular_dir: str, fluid_dir: str) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    granular_dir, fluid_dir = rundirs
     cases = {"granular": hopper.load(granular_dir), "fluid": hopper.load(fluid_dir)}
     curves = {name: depth_curve(run) for name, run in cases.items()}
     labels = {"granular": f"frictionless disks, e = {cases['granular'].model['e']:g}",
@@ -92,4 +103,4 @@ def main(stem: str, granular_dir: str, fluid_dir: str) -> None:
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:4])
+    figio.cli(main)

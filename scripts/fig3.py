@@ -1,6 +1,6 @@
 """Figure `fig3` (paper figs 1b and 3): the free surface during discharge.
 
-    python scripts/fig3.py FIGURES/fig3 LATTICE_RUN [FRICTION_BED_RUN [DISORDERED_RUN]]
+    python -m scripts.fig3 FIGURES/fig3 LATTICE_RUN [FRICTION_BED_RUN [DISORDERED_RUN]]
 
 Each RUN is a decks/hopper.in run (with friction, so that a pile remains).
 For each: the free surface h(x) at a sequence of times, the dip's tip
@@ -21,9 +21,35 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import hopper, settling, structure, surface  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import hopper, settling, structure, surface
+from scripts import figio
+from workflow import schema
+from workflow.figures import Figure, Plan
+
+# an 8 D hole with friction, run until the flow stops
+DRAIN = {"a": 8, "mu": 0.5, "mu_wall": 0.5, "t_max": 5, "t_quiet": 0.1}
+DISPERSITY = 0.15           # the disordered bed's diameters: D (1 -+ 0.15)
+
+
+def plan(settings: dict) -> list[Plan]:
+    """Three beds drained alike: the lattice bed (monodisperse and settled
+    without friction, pinned), one settled with the drain's friction, one of
+    polydisperse disks (PD, drawn with the bed's seed) settled without."""
+    mu = settings.get("mu", DRAIN["mu"])
+    mu_wall = settings.get("mu_wall", DRAIN["mu_wall"])
+    seed = settings.get("seed", schema.specs("settle")["seed"].default)
+    lattice = frozenset({"bed.dispersity", "bed.mu", "bed.mu_wall"})
+    return [
+        Plan("hopper", DRAIN, lattice),
+        Plan("hopper", {**DRAIN, "bed.mu": mu, "bed.mu_wall": mu_wall},
+             frozenset({"bed.dispersity"})),
+        Plan("hopper", {**DRAIN, "bed.dispersity": DISPERSITY, "bed.dispersity_seed": seed},
+             frozenset({"bed.mu", "bed.mu_wall"})),
+    ]
+
+
+FIGURE = Figure("fig3", "paper", plan,
+                description="free surface, tip and repose angles (8 D hole, MU)")
 
 N_PROFILES = 7
 ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
@@ -131,4 +157,4 @@ def main(stem: str, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2:])
+    figio.cli(main)

@@ -15,9 +15,19 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import arches, hopper  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import arches, hopper
+from scripts import figio
+from workflow.figures import Figure, Plan
+
+# the arch needs friction: frictionless disks do not jam at 3 D (README)
+ARCH = {"a": 3, "mu": 0.5, "mu_wall": 0.5, "t_max": 5, "t_quiet": 0.1}
+
+
+def plan(settings: dict) -> list[Plan]:
+    return [Plan("hopper", ARCH)]
+
+
+FIGURE = Figure("fig4", "paper", plan, description="an arch blocks a 3 D hole (friction MU)")
 
 JAMMED = 2  # HOPPER RESULT "ended" code of a run that stopped with disks left
 
@@ -29,7 +39,8 @@ def draw(ax, pos, D, colours):
         facecolors=colours, edgecolors="k", linewidths=0.3))
 
 
-def main(stem: str, rundir: str) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    rundir, = rundirs
     run = hopper.load(rundir)
     D, L = run.model["D"], run.scene["L"]
     lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]
@@ -72,4 +83,4 @@ def main(stem: str, rundir: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    figio.cli(main)

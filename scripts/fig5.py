@@ -21,9 +21,16 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import EllipseCollection
 from matplotlib.colors import ListedColormap
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import hopper, structure  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import hopper, structure
+from scripts import figio
+from workflow.figures import Figure, Plan
+
+
+def plan(settings: dict) -> list[Plan]:
+    return [Plan("hopper", {"a": 10})]
+
+
+FIGURE = Figure("fig5", "paper", plan, description="flow patterns through a 10 D hole")
 
 BAND_ROWS = 3
 FRACTIONS_OUT = (0.15, 0.45)
@@ -50,7 +57,8 @@ def frame_axes(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
-def main(stem: str, rundir: str) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    rundir, = rundirs
     run = hopper.load(rundir)
     D, N = run.model["D"], run.traj.n_atoms
     band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
@@ -102,4 +110,4 @@ def animate(run, band, path: Path, max_frames: int = 80) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    figio.cli(main)

@@ -1,6 +1,6 @@
 """Figure `fig6` (paper fig 6): exit velocity against time for several holes.
 
-    python scripts/fig6.py FIGURES/fig6 HOPPER_RUN ...
+    python -m scripts.fig6 FIGURES/fig6 HOPPER_RUN ...
 
 Panels: (a) the downward velocity of every exiting disk at the hole's plane
 against time, with its running mean and the stages, one row per hole;
@@ -18,13 +18,22 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import hopper, structure  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import hopper, structure
+from scripts import figio
+from workflow.figures import Figure, Plan
 
 PAPER_V = {7: 3.2, 10: 3.6, 12: 4.0}
 PAPER_G = 40.0
 WINDOW = 25
+
+
+def plan(settings: dict) -> list[Plan]:
+    """One discharge per hole (setting HOLES, in D)."""
+    return [Plan("hopper", {"a": a}) for a in settings["holes"]]
+
+
+FIGURE = Figure("fig6", "paper", plan, settings={"holes": (7.0, 10.0, 12.0)},
+                description="exit velocity against time, holes HOLES (in D)")
 
 
 def main(stem: str, rundirs: list[str]) -> None:
@@ -131,4 +140,4 @@ def main(stem: str, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2:])
+    figio.cli(main)

@@ -1,7 +1,7 @@
 """Figure `fig7` (paper fig 7): a bed fluidized by a vibrated floor, with
 omega far above and far below the collision rate.
 
-    python scripts/fig7.py FIGURES/fig7 VIBRATE_RUN...
+    python -m scripts.fig7 FIGURES/fig7 VIBRATE_RUN...
 
 Each VIBRATE_RUN is a decks/vibrate.in run; runs with the same omega and A
 form one regime (a row), one run per floor model. Each row shows the last
@@ -18,9 +18,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import trajectory, vibration  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import trajectory, vibration
+from scripts import figio
+from workflow.figures import Figure, Plan
 
 FLOOR_COLOURS = {"stationary": "#1f77b4", "moving": "#d62728"}
 # the paper's reported runs (fig 7 caption and text), for the JSON
@@ -28,6 +28,24 @@ PAPER = {3000.0: {"A_over_D": [0.1, 0.2], "T_initial": 1.403, "T_final": 4.4795,
                   "collision_rate": 332, "expansion": 0.15},
          22.0: {"A_over_D": [11.5], "T_initial": 3.10, "T_final": 7.327,
                 "collision_rate": 279}}
+
+
+# the paper's two regimes, with its e = 0.97, in a box tall enough for the
+# 11.5 D stroke, each from the paper's initial temperature (its beds start
+# hot; the stationary floor cannot set a bed at rest in motion)
+REGIMES = ({"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
+           {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1})
+FLOORS = ("stationary", "moving")
+BOX = {"e": 0.97, "H": 2}
+
+
+def plan(settings: dict) -> list[Plan]:
+    return [Plan("vibrate", {**BOX, **regime, "floor": floor})
+            for floor in FLOORS for regime in REGIMES]
+
+
+FIGURE = Figure("fig7", "paper", plan,
+                description="vibrated floor, omega >> and << the collision rate")
 
 
 def draw(ax, pos, D, colour):
@@ -108,4 +126,4 @@ def main(stem: str, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2:])
+    figio.cli(main)

@@ -1,9 +1,10 @@
 """Figure `contact`: the soft contact model against hard-disk collisions.
 
-    python scripts/fig_contact.py FIGURES/contact DEFAULT_SPC RUNDIR ...
+    python -m scripts.fig_contact FIGURES/contact RUNDIR ...
 
-RUNDIRs are decks/collision.in runs (made by `make contact`); DEFAULT_SPC
-is the contact model's default steps per contact. Panels:
+RUNDIRs are decks/collision.in runs (plan: both engines, both contact
+kinds, dt/tc swept at v = 5 and v swept at the contact model's default
+steps per contact). Panels:
 (a) restitution against dt/tc, the mean over contact phases and the range
 of single collisions, per engine and contact kind, with the guard's limit
 and the default; (b) e against impact speed at the default dt;
@@ -18,9 +19,38 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import collision, contact, trajectory  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import collision, contact, trajectory
+from scripts import figio
+from workflow import schema
+from workflow.figures import Figure, Plan
+
+SWEPT_SPC = (40, 20, 10, 5, 3, 2, 1.5)   # steps per contact at v = 5
+SWEPT_V = (1, 5, 15)                      # impact speeds at the default dt
+KINDS = ("pair", "wall")
+# every collision runs at the stiffness derived for vmax = 15, 16 phases
+COLLISION = {"vmax": 15, "copies": 16, "allow_unstable_dt": 1}
+
+
+def default_spc() -> float:
+    """The contact model's default steps per contact (its deck's)."""
+    return float(schema.specs("collision")["steps_per_contact"].default)
+
+
+def plan(settings: dict) -> list[Plan]:
+    """Both engines by design (pinned), both contact kinds."""
+    out = []
+    for engine in schema.ENGINES:
+        for kind in KINDS:
+            base = {"engine": engine, "kind": kind, **COLLISION}
+            out += [Plan("collision", {**base, "v": 5, "steps_per_contact": s},
+                         frozenset({"engine"})) for s in SWEPT_SPC]
+            out += [Plan("collision", {**base, "v": v, "steps_per_contact": default_spc()},
+                         frozenset({"engine"})) for v in SWEPT_V]
+    return out
+
+
+FIGURE = Figure("contact", "paper", plan,
+                description="restitution, contact time and overlap against dt/tc")
 
 STYLE = {("lammps", "pair"): ("C0", "o"), ("lammps", "wall"): ("C1", "s"),
          ("liggghts", "pair"): ("C2", "^"), ("liggghts", "wall"): ("C3", "v")}
@@ -29,7 +59,7 @@ STYLE = {("lammps", "pair"): ("C0", "o"), ("lammps", "wall"): ("C1", "s"),
 def measure_run(rundir: Path) -> dict:
     record, traj = trajectory.load_run(rundir)
     model = contact.read_contact_model(rundir)
-    var = record["variables"]
+    var = record["inputs"]
     kind, copies = var["kind"], int(var["copies"])
     hits = collision.measure(traj, kind, copies, model["dt"])
     m_eff = model["m"] / 2 if kind == "pair" else model["m"]
@@ -49,8 +79,9 @@ def measure_run(rundir: Path) -> dict:
     }
 
 
-def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
-    rows = [measure_run(Path(d)) for d in rundirs]
+def main(stem: str, rundirs: list[str]) -> None:
+    default = default_spc()
+    rows = [measure_run(Path(d)) for d in dict.fromkeys(rundirs)]
     fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
     ax_dt, ax_v, ax_tc, ax_ov = axes.ravel()
     groups = defaultdict(list)
@@ -68,7 +99,7 @@ def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
         ax_dt.plot(x, [max(r["e_max"] / e_t - 1, 1 - r["e_min"] / e_t) for r in sweep],
                    marker=marker, color=colour, ls=":", mfc="none",
                    label=f"{label}: worst collision")
-        speeds = sorted((r for r in rs if r["steps_per_contact"] == default_spc),
+        speeds = sorted((r for r in rs if r["steps_per_contact"] == default),
                         key=lambda r: r["v"])
         ax_v.errorbar([r["v"] for r in speeds], [r["e_mean"] for r in speeds],
                       yerr=[[r["e_mean"] - r["e_min"] for r in speeds],
@@ -84,7 +115,7 @@ def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
         ax.set_xticks([0.02, 0.05, 0.1, 0.2, 0.5], ["0.02", "0.05", "0.1", "0.2", "0.5"])
         ax.minorticks_off()
         ax.axvline(limit, color="k", ls="--", lw=1)
-        ax.axvline(1 / default_spc, color="k", ls=":", lw=1)
+        ax.axvline(1 / default, color="k", ls=":", lw=1)
         ax.axvline(2 / np.pi, color="r", ls="-", lw=0.8)
         ax.set_xlabel("dt / tc (tc: disk-disk contact; disk-floor lasts sqrt(2) longer)")
     ax_dt.set_yscale("log")
@@ -98,7 +129,7 @@ def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
     ax_v.axhline(rows[0]["e_target"], color="grey", lw=0.8)
     ax_v.set_xlabel("impact speed v")
     ax_v.set_ylabel("e (mean, range over phases)")
-    ax_v.set_title(f"(b) e against speed at dt = tc/{default_spc:.0f} "
+    ax_v.set_title(f"(b) e against speed at dt = tc/{default:.0f} "
                    "(the engines agree to print precision)", fontsize=9)
     ax_tc.axhline(1.0, color="grey", lw=0.8)
     ax_tc.set_ylabel("contact time / theory")
@@ -112,7 +143,7 @@ def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
     figio.save(fig, stem, {
         "description": "collision tests of decks/common/contact_model.in "
                        "(16 contact phases per point)",
-        "default_steps_per_contact": default_spc,
+        "default_steps_per_contact": default,
         "max_dt_over_tc": limit,
         "engines": figio.engines([{"engine": r["engine"],
                                    "engine_version": r["engine_version"]} for r in rows]),
@@ -121,4 +152,4 @@ def main(stem: str, default_spc: float, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], float(sys.argv[2]), sys.argv[3:])
+    figio.cli(main)

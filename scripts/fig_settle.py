@@ -1,6 +1,6 @@
 """Figure `settle`: the square lattice settles into a triangular packing.
 
-    python scripts/fig_settle.py FIGURES/settle SETTLED_RUN ELASTIC_RUN
+    python -m scripts.fig_settle FIGURES/settle SETTLED_RUN ELASTIC_RUN
 
 SETTLED_RUN is decks/settle.in at the paper's parameters (e = 0.95);
 ELASTIC_RUN the same deck with e = 1, run as long. Panels: the initial
@@ -16,9 +16,22 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import contact, settling, structure, trajectory  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import contact, settling, structure, trajectory
+from scripts import figio
+from workflow.figures import Figure, Plan
+
+# the elastic contrast runs as long as the inelastic bed needs to settle
+ELASTIC = {"e": 1, "t_max": 1}
+
+
+def plan(settings: dict) -> list[Plan]:
+    """The settled bed at the decks' defaults, and the same lattice with
+    e = 1 (pinned: it is the contrast)."""
+    return [Plan("settle"), Plan("settle", ELASTIC, frozenset({"e"}))]
+
+
+FIGURE = Figure("settle", "paper", plan,
+                description="the lattice settles into a triangular packing")
 
 PAPER = {"bottom_density_over_nc": "within a few % of 1",
          "ordered_layers": 27, "top_height_over_L": 0.85}
@@ -54,7 +67,8 @@ def draw_bed(ax, pos, D, L, colour, title):
     return disks
 
 
-def main(stem: str, settled_dir: str, elastic_dir: str) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    settled_dir, elastic_dir = rundirs
     run = load(Path(settled_dir))
     gas = load(Path(elastic_dir))
     D, L = run["D"], run["L"]
@@ -151,4 +165,4 @@ def main(stem: str, settled_dir: str, elastic_dir: str) -> None:
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:4])
+    figio.cli(main)

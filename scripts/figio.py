@@ -42,3 +42,25 @@ def save(fig, stem: str | Path, data: dict) -> None:
 def engines(records: list[dict]) -> dict[str, str]:
     """{engine: version} of the runs behind a figure."""
     return {r["engine"]: r["engine_version"] for r in records}
+
+
+def cli(main, argv=None) -> None:
+    """The command line every figure script shares,
+
+        python -m scripts.NAME STEM RUNDIR...
+
+    which calls main(stem, rundirs). A run that is missing, unfinished or
+    unreadable ends in one line naming it (the project's DataError), not in
+    a traceback."""
+    import sys
+
+    from analysis.trajectory import DataError
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) < 2:
+        print(f"usage: python -m {main.__module__} STEM RUNDIR...", file=sys.stderr)
+        sys.exit(2)
+    try:
+        main(argv[0], argv[1:])
+    except DataError as err:
+        print(f"{main.__module__}: {err}", file=sys.stderr)
+        sys.exit(1)

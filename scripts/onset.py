@@ -1,10 +1,15 @@
 """Figure `onset`: the onset of fluidization, A omega^2 > g, reached two ways.
 
-    python scripts/onset.py FIGURES/onset OMEGA A_D VIBRATE_RUN...
+    python -m scripts.onset FIGURES/onset VIBRATE_RUN...
 
 The runs (decks/vibrate.in) lie on two paths through Gamma = A omega^2 / g:
 omega fixed at OMEGA with A rising, and A fixed at A_D (in D) with omega
-rising; each on the moving and on the paper's stationary floor. Panels:
+rising (to omega above the collision rate); each on the moving and on the
+paper's stationary floor, each 1 tau from the settled bed stirred to
+kT = KT_START (the stationary floor cannot set a bed at rest in motion: it
+kicks a disk only when its contact with the floor ends; and the moving
+floor's bed cools back to rest within a few hundredths of tau below
+Gamma = 1). Panels:
 bed expansion, granular temperature and omega tau_c (omega over the
 measured collision rate) against Gamma, and the centre of mass's rise
 against the floor's top speed A omega.
@@ -17,9 +22,41 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import trajectory, vibration  # noqa: E402
-from scripts import figio  # noqa: E402
+from analysis import trajectory, vibration
+from scripts import figio
+from workflow import schema
+from workflow.figures import Figure, Plan
+
+OMEGA = 50.0                 # the paper's omega for the onset
+A_D_PATH = 0.1               # the paper's fig 7 amplitude, in D
+GAMMA = (0.5, 1, 2, 4, 8)
+GAMMA_HIGH = (32, 128)       # fixed A only: on to omega tau_c ~ 1
+KT_START = 0.1
+RUN = {"H": 1.5, "t_run": 1, "kT_start": KT_START}
+
+
+def _number(settings: dict, name: str) -> float:
+    return float(settings.get(name, schema.specs("vibrate")[name].default))
+
+
+def plan(settings: dict) -> list[Plan]:
+    """A (in D) and omega from Gamma with the runs' own D and g."""
+    D, g = _number(settings, "D"), _number(settings, "g")
+    out = []
+    for floor in FLOOR_COLOURS:
+        for G in GAMMA:
+            out.append(Plan("vibrate", {**RUN, "floor": floor, "omega": OMEGA,
+                                        "A_D": float(f"{G * g / (OMEGA**2 * D):.4g}")},
+                            frozenset({"omega", "A_D"})))
+        for G in GAMMA + GAMMA_HIGH:
+            out.append(Plan("vibrate", {**RUN, "floor": floor, "A_D": A_D_PATH,
+                                        "omega": float(f"{(G * g / (A_D_PATH * D)) ** 0.5:.4g}")},
+                            frozenset({"omega", "A_D"})))
+    return out
+
+
+FIGURE = Figure("onset", "studies", plan,
+                description="expansion and temperature against Gamma: fixed A vs fixed omega")
 
 FLOOR_COLOURS = {"moving": "#d62728", "stationary": "#1f77b4"}
 PATH_STYLES = {"fixed_omega": ("o", "-"), "fixed_A": ("s", "--")}
@@ -28,7 +65,8 @@ PATH_STYLES = {"fixed_omega": ("o", "-"), "fixed_A": ("s", "--")}
 AT_REST_T = 0.05
 
 
-def main(stem: str, omega: float, A_D: float, rundirs: list[str]) -> None:
+def main(stem: str, rundirs: list[str]) -> None:
+    omega, A_D = OMEGA, A_D_PATH
     rows = []
     for d in rundirs:
         s, _, model, scene = vibration.load(d)
@@ -37,7 +75,7 @@ def main(stem: str, omega: float, A_D: float, rundirs: list[str]) -> None:
         elif np.isclose(scene["A_D"], A_D):
             path = "fixed_A"
         else:
-            raise SystemExit(f"{d}: on neither path (omega {omega}, A {A_D} D)")
+            raise trajectory.DataError(f"{d}: on neither path (omega {omega}, A {A_D} D)")
         rows.append((path, scene["floor"], s, scene, model, trajectory.read_run(d)))
 
     fig, (ax_x, ax_T, ax_w, ax_v) = plt.subplots(1, 4, figsize=(21, 4.8), layout="constrained")
@@ -99,4 +137,4 @@ def main(stem: str, omega: float, A_D: float, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4:])
+    figio.cli(main)

@@ -8,40 +8,64 @@ ENGINE and NP default to the environment variables of the same names
 output files never collide with another run's; its screen output goes to
 RUNDIR/screen.log (the engines' own log files would repeat it). Two variables are
 always passed to the deck: ``engine`` and ``decks`` (the absolute path of
-decks/, for its include files).
+decks/, for its include files); neither can be given with -v.
+
+Before the engine starts, everything is checked, and a bad input is refused
+with one line naming it and its valid values: the engine, NP and the deck;
+every -v NAME must be an input the deck or its includes declare (a
+`variable NAME index` line), with a value of its annotated type and range
+(workflow.schema); a path input is read relative to the caller's directory;
+a settled bed (-v bed FILE) must have been written by the same engine, with
+velocities, with disks of the run's diameter D, by a settling run that came
+to rest (unless allow_unsettled_bed 1). Then the runner takes an exclusive
+lock on RUNDIR (RUNDIR/.lock): a second runner in the same directory is
+refused and told who holds it. Under the lock it clears the outputs of any
+earlier run in RUNDIR (a directory holding other files is refused, not
+cleared), writes params.json when the workflow gives it, and starts.
 
 A killed run resumes from its checkpoint, if its deck writes one and it is
 run again with the same deck, engine and variables (scripts/checkpoint.py;
-done.json then records `resumed_from`). A run counts as finished only when RUNDIR/done.json exists. It is removed
-when a run starts and written (atomically) only after the engine exited
-cleanly, so a killed or failed run is never taken for a finished one and the
-next ``make`` runs it again. done.json records the engine and its version,
-the MPI processor grid, the variables and the wall time.
+done.json then records `resumed_from`). A run counts as finished only when
+RUNDIR/done.json exists. It is written (atomically) only after the engine
+exited cleanly, so a killed or failed run is never taken for a finished one
+and the next build runs it again. done.json records the engine and its
+version, the MPI processor grid, the variables, the wall time and the
+engine's CPU seconds.
 
 On failure the runner exits non-zero and prints the engine's own error lines
-(lines with ERROR, or the decks' GUARD FAILED messages).
+(lines with ERROR), or, when a deck's guard refused an input (GUARD
+FAILED), the guard's message alone.
 """
 from __future__ import annotations
 
 import argparse
+import fcntl
 import importlib.util
 import json
 import os
 import re
+import resource
 import signal
+import socket
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+from scripts import checkpoint
+from workflow import decks, schema
+
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))
-from scripts import checkpoint  # noqa: E402
 DECKS = REPO / "decks"
-ENGINES = ("lammps", "liggghts")
+ENGINES = schema.ENGINES
 DONE = "done.json"
+PARAMS = "params.json"
 SCREEN = "screen.log"
 ENGINE_PID = "engine.pid"
+LOCK = ".lock"
+# what a run directory may hold besides the engine's outputs: a directory
+# with none of these and other files in it is not a run directory
+RUN_MARKERS = (DONE, PARAMS, SCREEN, LOCK, checkpoint.ATTEMPT)
 
 # Debian's LIGGGHTS is linked against OpenMPI: it must be started by
 # OpenMPI's own launcher (MPICH's would start N serial copies).
@@ -49,12 +73,15 @@ OPENMPI_MPIRUN = "/usr/bin/mpirun.openmpi"
 LIGGGHTS = "/usr/bin/liggghts"
 
 ERROR_LINE = re.compile(r"(ERROR|GUARD FAILED)")
+GUARD_LINE = re.compile(r"GUARD FAILED:\s*(.*)")
 # lines worth showing as they come: the decks' tagged summaries, warnings
 TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
 THERMO_LINE = re.compile(r"^\s*\d+\s+[-+\d.eE]")
 PROGRESS_SECONDS = 5.0
 GRID_LINE = re.compile(r"(\d+) by (\d+) by (\d+) MPI processor grid")
 VERSION_LINE = re.compile(r"^(LAMMPS|LIGGGHTS) \((.*)\)\s*$")
+# the relative tolerance of a bed's diameters against the run's D
+BED_DIAMETER_TOL = 0.02
 
 
 class RunError(Exception):
@@ -110,6 +137,111 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
     return launcher + exe + var_args, env
 
 
+# ---- checks before anything starts ------------------------------------------------
+def check_variables(deck: Path, engine: str, variables: dict[str, str]) -> dict[str, str]:
+    """The variables as the engine will get them (paths made absolute, numbers
+    canonical), or RunError for a name the deck does not declare as an
+    input, a reserved name, or a value outside its annotated range."""
+    for name in variables:
+        if name in decks.RESERVED:
+            raise RunError(f"-v {name}: reserved, the runner sets it "
+                           + ("(use --engine)" if name == "engine" else "(decks/)"))
+    declared = decks.inputs(deck, engine)
+    derived = decks.derived(deck, engine)
+    out = dict(variables)
+    for name in variables:
+        if name not in declared:
+            why = ("the deck derives it from its inputs" if name in derived else
+                   "neither the deck nor its includes declare it")
+            raise RunError(f"-v {name}: not an input of {deck.name} ({why}); "
+                           f"its inputs: {', '.join(sorted(declared))}")
+    values = {k: d.default for k, d in declared.items()}
+    try:
+        specs = {k: schema.Spec.from_declaration(d) for k, d in declared.items()
+                 if d.annotation}
+        resolved = schema.resolve(specs, {k: v for k, v in variables.items() if k in specs},
+                                  engine)
+    except schema.ParameterError as err:
+        raise RunError(str(err)) from None
+    out.update({k: resolved[k] for k in variables if k in specs})
+    values.update({k: v for k, v in resolved.items() if v is not None})
+    for name in variables:
+        if declared[name].annotation == "path":
+            path = Path(out[name]).expanduser()
+            path = path if path.is_absolute() else Path.cwd() / path
+            if not path.is_file():
+                raise RunError(f"-v {name} {variables[name]}: no such file "
+                               f"(read as {path})")
+            out[name] = str(path.resolve())
+    if "bed" in out and declared.get("bed") and declared["bed"].annotation == "path":
+        check_bed(Path(out["bed"]), engine, values, out)
+    return out
+
+
+def check_bed(bed: Path, engine: str, values: dict, given: dict) -> None:
+    """Refuse a settled bed this run cannot start from: written by another
+    engine, without velocities, with disks of another diameter than the run's
+    D, or from a settling run that did not come to rest (unless
+    allow_unsettled_bed is 1)."""
+    text = bed.read_text(errors="replace")
+    first = text.split("\n", 1)[0]
+    # both write "LAMMPS data file via write_data, version ..."; LIGGGHTS's
+    # version names it
+    writer = None if not first.startswith("LAMMPS data file") else \
+        "liggghts" if "LIGGGHTS" in first else "lammps"
+    if writer is None:
+        raise RunError(f"-v bed {bed}: not a data file written by write_data "
+                       f"(first line: {first[:60]!r})")
+    if writer != engine:
+        raise RunError(f"-v bed {bed}: written by {writer}, but this run is on {engine}: "
+                       f"settle the bed on {engine}")
+    if "\nVelocities" not in text:
+        raise RunError(f"-v bed {bed}: the data file has no Velocities section")
+    diameters = _bed_diameters(text, bed)
+    D = float(given.get("D", values.get("D") or "nan"))
+    mean = sum(diameters) / len(diameters)
+    if abs(mean / D - 1.0) > BED_DIAMETER_TOL:
+        raise RunError(f"-v bed {bed}: its disks are {mean:.4g} across on average, but "
+                       f"this run has D = {D:g} (they must agree within "
+                       f"{100 * BED_DIAMETER_TOL:g}%): settle a bed with D = {D:g}")
+    allow = str(given.get("allow_unsettled_bed", values.get("allow_unsettled_bed") or 0))
+    if allow not in ("1", "1.0"):
+        screen = bed.parent / SCREEN
+        lines = [ln for ln in screen.read_text(errors="replace").splitlines()
+                 if ln.startswith("SETTLE RESULT:")] if screen.is_file() else []
+        if not lines:
+            raise RunError(f"-v bed {bed}: no record that it came to rest (no SETTLE "
+                           f"RESULT in {screen}); pass -v allow_unsettled_bed 1 to use "
+                           "it anyway")
+        if "settled 1" not in lines[-1]:
+            raise RunError(f"-v bed {bed}: its settling run did not come to rest "
+                           f"({lines[-1].split(':', 1)[1].strip()}); settle it longer "
+                           "(t_max) or pass -v allow_unsettled_bed 1")
+
+
+def _bed_diameters(text: str, bed: Path) -> list[float]:
+    """The diameters of a data file's Atoms section (atom style sphere,
+    LAMMPS: id type diameter density x y z; granular, LIGGGHTS: the same)."""
+    head, sep, rest = text.partition("\nAtoms")
+    if not sep:
+        raise RunError(f"-v bed {bed}: the data file has no Atoms section")
+    out = []
+    for line in rest.split("\n")[1:]:
+        words = line.split("#", 1)[0].split()
+        if not words:
+            if out:
+                break
+            continue
+        try:
+            out.append(float(words[2]))
+        except (IndexError, ValueError):
+            raise RunError(f"-v bed {bed}: cannot read the diameter on the Atoms "
+                           f"line {line.strip()[:60]!r}") from None
+    if not out:
+        raise RunError(f"-v bed {bed}: the Atoms section is empty")
+    return out
+
+
 def validate(engine: str, np_ranks: int, deck: Path, requires: list[Path]):
     """Refuse bad runner input before anything starts."""
     if engine not in ENGINES:
@@ -125,6 +257,63 @@ def validate(engine: str, np_ranks: int, deck: Path, requires: list[Path]):
         if path.is_dir() and not (path / DONE).exists():
             raise RunError(f"input run {path} has not finished "
                            f"(no {DONE}): run it first")
+
+
+def prepare_rundir(rundir: Path) -> None:
+    """Create RUNDIR, or refuse (one line) a path that is a file, lies under
+    a file, or cannot be written."""
+    for parent in [rundir, *rundir.parents]:
+        if parent.exists() and not parent.is_dir():
+            raise RunError(f"run directory {rundir}: {parent} is a file, not a directory")
+    try:
+        rundir.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise RunError(f"run directory {rundir}: cannot create it ({err.strerror})") from None
+    if not os.access(rundir, os.W_OK | os.X_OK):
+        raise RunError(f"run directory {rundir}: not writable")
+
+
+class RunLock:
+    """An exclusive lock on a run directory (flock on RUNDIR/.lock), held
+    while the run lasts; the lock file names its holder. The kernel drops
+    it when the holder dies, however it dies."""
+
+    def __init__(self, rundir: Path):
+        self.path = rundir / LOCK
+        self.fd = None
+
+    def __enter__(self):
+        try:
+            self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as err:
+            raise RunError(f"run directory {self.path.parent}: cannot create its lock "
+                           f"({err.strerror})") from None
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            # the holder writes its name just after it took the lock
+            holder = ""
+            for _ in range(40):
+                holder = self.path.read_text().strip()
+                if holder:
+                    break
+                time.sleep(0.025)
+            holder = holder or "another runner"
+            os.close(self.fd)
+            self.fd = None
+            raise RunError(f"run directory {self.path.parent} is in use by {holder}: "
+                           "two runs never share a directory; wait for it or stop it") from None
+        os.ftruncate(self.fd, 0)
+        os.write(self.fd, (f"runner pid {os.getpid()} on {socket.gethostname()}, "
+                           f"started {time.strftime('%Y-%m-%dT%H:%M:%S%z')}\n").encode())
+        return self
+
+    def __exit__(self, *exc):
+        if self.fd is not None:
+            os.ftruncate(self.fd, 0)
+            fcntl.flock(self.fd, fcntl.LOCK_UN)
+            os.close(self.fd)
+        return False
 
 
 def refuse_if_engine_alive(rundir: Path) -> None:
@@ -147,6 +336,19 @@ def refuse_if_engine_alive(rundir: Path) -> None:
                    f"running in {rundir}: stop it (kill -- -{pgid}) or wait for it")
 
 
+def clear_outputs(rundir: Path) -> None:
+    """Remove what an earlier run left in RUNDIR (but the lock); refuse a
+    directory that holds files but no sign of a run."""
+    entries = [p for p in rundir.iterdir() if p.name != LOCK]
+    if entries and not any((rundir / m).exists() for m in RUN_MARKERS if m != LOCK):
+        raise RunError(f"run directory {rundir} holds files that are not a run's "
+                       f"({entries[0].name}, ...): choose a new or empty directory")
+    for p in entries:
+        if p.is_dir():
+            continue
+        p.unlink()
+
+
 def write_json_atomic(path: Path, data: dict):
     """Write JSON so that readers see the old file or the whole new one."""
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
@@ -154,28 +356,51 @@ def write_json_atomic(path: Path, data: dict):
     os.replace(tmp, path)
 
 
+def refusal(errors: list[str]) -> str | None:
+    """The guard's message if a deck refused an input, else None."""
+    for line in errors:
+        if m := GUARD_LINE.search(line):
+            return m.group(1).strip()
+    return None
+
+
 def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         variables: dict[str, str] | None = None,
-        requires: list[Path] = (), echo=print) -> dict:
+        requires: list[Path] = (), echo=print, params: dict | None = None,
+        record_failure: bool = False) -> dict:
     """Run `deck` in `rundir`; return the done.json record, or raise RunError.
 
     `echo` receives the progress: the deck's tagged lines (CONTACT MODEL:,
     ... RESULT:), warnings, errors, and the latest thermo line every
     PROGRESS_SECONDS; pass None for silence. The whole output is in
     RUNDIR/screen.log. The engine's exit status, its error lines and the
-    rundir are in the RunError message.
+    rundir are in the RunError message. `params` (the workflow's record of
+    the run) is written to RUNDIR/params.json before the engine starts.
+    With record_failure, an engine that fails is a finished measurement
+    (a sweep that maps where runs fail): done.json records the failure.
     """
-    variables = dict(variables or {})
+    variables = {k: str(v) for k, v in (variables or {}).items()}
     deck = Path(deck).resolve()
     validate(engine, np_ranks, deck, [Path(p) for p in requires])
-    rundir = Path(rundir)
-    rundir.mkdir(parents=True, exist_ok=True)
-    refuse_if_engine_alive(rundir)
-    (rundir / DONE).unlink(missing_ok=True)
-    # a killed run of the same deck, engine and variables that left a
-    # checkpoint goes on from it (scripts/checkpoint.py)
-    resumed = checkpoint.prepare(rundir, {"deck": str(deck), "engine": engine,
-                                          "variables": variables})
+    variables = check_variables(deck, engine, variables)
+    rundir = Path(rundir).absolute()
+    prepare_rundir(rundir)
+    with RunLock(rundir):
+        refuse_if_engine_alive(rundir)
+        (rundir / DONE).unlink(missing_ok=True)
+        signature = {"deck": str(deck), "engine": engine, "variables": variables}
+        if not checkpoint.resumable(rundir, signature):
+            clear_outputs(rundir)
+        # a killed run of the same deck, engine and variables that left a
+        # checkpoint goes on from it (scripts/checkpoint.py)
+        resumed = checkpoint.prepare(rundir, signature)
+        if params is not None:
+            write_json_atomic(rundir / PARAMS, params)
+        return _launch(deck, rundir, engine, np_ranks, variables, echo, resumed,
+                       record_failure)
+
+
+def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed, record_failure):
     if resumed:
         if echo:
             echo(f"[{rundir.name}] resuming from the checkpoint at step "
@@ -186,6 +411,7 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
                               {**variables, "resume": 1} if resumed else variables)
 
     start = last_progress = time.time()
+    cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     grid, version, errors = None, None, []
     with open(rundir / SCREEN, "w") as screen:
         proc = subprocess.Popen(cmd, cwd=rundir, env=env, text=True,
@@ -228,11 +454,19 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
                 signal.signal(s, handler)
 
     wall = time.time() - start
+    cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
+    failure = None
     if status != 0 or errors:
-        shown = "\n  ".join(errors) or "(the engine printed no error line; " \
-                                       f"see {rundir / SCREEN})"
-        raise RunError(f"{engine} failed in {rundir} (exit status {status}):"
-                       f"\n  {shown}")
+        guard = refusal(errors)
+        if guard:
+            failure = f"{deck.name} refused its input: {guard}"
+        else:
+            shown = "\n  ".join(errors) or ("(the engine printed no error line; "
+                                            f"see {rundir / SCREEN})")
+            failure = f"{engine} failed in {rundir} (exit status {status}):\n  {shown}"
+        if not record_failure:
+            raise RunError(failure)
     record = {
         "deck": str(deck.relative_to(REPO)) if deck.is_relative_to(REPO)
         else str(deck),
@@ -243,8 +477,11 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         "variables": variables,
         "command": cmd,
         "wall_seconds": round(wall, 3),
+        "engine_cpu_seconds": round(cpu, 3),
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
+    if failure:
+        record["failed"] = failure
     if resumed:
         record["resumed_from"] = {"step": resumed["step"], "t": resumed["t"]}
     checkpoint.finish(rundir, resumed)
@@ -272,6 +509,10 @@ def parse_args(argv=None):
         args.np_ranks = int(args.np_ranks)
     except ValueError:
         parser.error(f"NP={args.np_ranks!r} must be a whole number >= 1")
+    names = [k for k, _ in args.var]
+    twice = sorted({k for k in names if names.count(k) > 1})
+    if twice:
+        parser.error(f"-v {twice[0]} is given twice")
     return args
 
 

@@ -1,8 +1,7 @@
 """Figure `speed_accuracy`: what the soft contact model's two knobs cost and
 how far each setting is from the hard-disk limit.
 
-    python scripts/speed_accuracy.py FIGURES/speed_accuracy RUNDIR [--jobs 2]
-                                     [--np 1] [--tolerance 0.01]
+    python -m scripts.speed_accuracy FIGURES/speed_accuracy RUNDIR...
 
 The knobs: the spring stiffness kn, set through overlap_tol (kn =
 m (vmax / (overlap_tol D))^2 with the scene's vmax, so overlap_tol is the
@@ -28,8 +27,9 @@ Grid: overlap_tol in TOLS (kn over three decades) and steps_per_contact in
 STEPS (dt/tc = 0.01 ... 0.67, past the blow-up), plus one stiffer spring
 (STIFF_TOL) at the default dt for the settling bed and the discharge.
 Points that would cost more than MAX_RELATIVE_COST times the default are
-skipped (the stiff, fine corner). Every run has 1 rank (--np), --jobs runs
-at a time; each lives in RUNDIR/<scene>/<name> and is reused when finished.
+skipped (the stiff, fine corner). Every run has 1 rank (plan: the
+workflow makes them); points past the time-step guard record their
+failure (record_failure) when they blow up.
 
 Errors: against the exact target (collision) or against the stiff limit
 (the others): a straight-line fit of the observable against the softness
@@ -44,8 +44,8 @@ two seeds do); an error below it is labelled "noise". Cost: wall
 seconds of the engine's loop (its "Loop time" lines) per unit simulated
 time, and steps per unit time.
 
-"The default" above is the contact model's (overlap_tol 0.01, dt = tc/20,
-REFERENCE). Each scene's deck then takes the setting this chart chooses
+"The default" above is the contact model's (REFERENCE: overlap_tol and
+steps_per_contact as decks/common/contact_model.in sets them). Each scene's deck then takes the setting this chart chooses
 (choose_defaults: within the tolerance or the noise, inside the time-step
 guard, and for the settling bed no softer than the scenes that read it);
 the stars mark the deck's setting as it stands.
@@ -61,18 +61,16 @@ import concurrent.futures as cf
 import json
 import math
 import os
-import sys
-import time
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import (collision, contact, hopper, settling, sweep,  # noqa: E402
+from analysis import (collision, contact, cost, hopper, settling, sweep,
                       trajectory, vibration)
-from scripts import figio, sweep_runs  # noqa: E402
-from scripts import run as runner  # noqa: E402
+from scripts import figio
+from scripts import run as runner
+from workflow import decks, schema
+from workflow.figures import Figure, Plan
 
 # ---- the grid ------------------------------------------------------------------
 TOLS = (0.01, 0.0316, 0.1, 0.316)     # overlap_tol: kn over 10^3
@@ -80,37 +78,34 @@ STIFF_TOL = 0.00562                    # one stiffer spring (kn x 3.2), default 
 STEPS = (100, 40, 20, 10, 5, 3, 2, 1.5)  # steps_per_contact: dt/tc 0.01 ... 0.67
 LIGGGHTS_TOLS = (0.01, 0.1)
 MAX_RELATIVE_COST = 1.5                # skip points costing more x the default
+SCENES = ("collision", "settle", "hopper", "vibrate")
+
+
+def contact_default(name: str) -> float:
+    """A contact-model input's default (decks/common/contact_model.in: the
+    collision deck sets neither of the two knobs itself)."""
+    return float(schema.specs("collision")[name].default)
+
+
 # the contact model's own default: where the noise members run, the
 # baseline of the speed-ups, and the slices of panels (e) and (f)
-REFERENCE = (sweep.DEFAULT_OVERLAP_TOL, sweep.DEFAULT_STEPS_PER_CONTACT)
-DECKS = Path(__file__).resolve().parent.parent / "decks"
-SCENE_DECK = {"collision": "collision.in", "settle": "settle.in",
-              "hopper": "hopper.in", "vibrate": "vibrate.in"}
-E = 0.95
-D = 0.03
-G = 40.0
-SEEDS = (15485863, 32452843, 49979687)  # primes > 10000 (LIGGGHTS)
+REFERENCE = (contact_default("overlap_tol"), contact_default("steps_per_contact"))
+# the time-step guard of the contact model
+MAX_DT_OVER_TC = decks.constant(schema.scene("collision").deck_path, "max_dt_over_tc")
+SEEDS = (int(schema.specs("settle")["seed"].default), 32452843, 49979687)  # primes > 10000
 JITTER = 0.5                            # hopper noise members: jitter in sqrt(g D)
                                         # (the clogging ensembles'; 0.1 left the runs correlated)
 JITTER_SEEDS = (100003, 100019)
 FIT_MAX_DT_OVER_TC = 0.05
 FIT_MAX_TOL = 0.1
-# scene settings
-COLLISION_V = 5.0
-COLLISION_VMAX = 15.0
-SETTLE_T_MAX = 1.5
-HOLE = 10
+# the scenes' settings in the sweep
+COLLISION = {"kind": "pair", "v": 5.0, "vmax": 15.0, "copies": 16}
+SETTLE = {"t_max": 1.5}
 HOPPER_T_MAX = 0.6
+HOPPER = {"a": 10, "t_max": HOPPER_T_MAX}
 HOPPER_WINDOW = (0.15, HOPPER_T_MAX)
-VIB_A_D, VIB_OMEGA, VIB_T, VIB_H = 1.6, 50.0, 0.6, 1.5
+VIBRATE = {"A_D": 1.6, "omega": 50.0, "t_run": 0.6, "H": 1.5, "floor": "moving"}
 VIB_PERIODS = 2   # the expansion is averaged over the last 2 floor periods
-
-# the scenes' vmax (as their decks derive it) and disks, for cost estimates
-VMAX = {"collision": COLLISION_VMAX,
-        "settle": math.sqrt(2 * G) + 3.0,
-        "hopper": math.sqrt(2 * G),
-        "vibrate": 2 * 2 * VIB_A_D * D * VIB_OMEGA + math.sqrt(2 * G * VIB_H)}  # floor_squeeze 2
-SIM_TIME = {"collision": None, "settle": 0.6, "hopper": HOPPER_T_MAX, "vibrate": VIB_T}
 OBSERVABLES = {
     "collision": ("e_mean", "e_worst", "peak_overlap"),
     "settle": ("bottom_density", "ordered_layers", "top_height", "rest_time"),
@@ -169,70 +164,58 @@ def skipped() -> dict:
     return out
 
 
-# ---- the jobs ------------------------------------------------------------------
-def jobs(root: Path, np_ranks: int) -> tuple[list[sweep_runs.Job], list[dict]]:
-    """Every run, and one description per point (scene, knobs, member)."""
-    out, points = [], []
+# ---- the runs ------------------------------------------------------------------
+def knobs(tol: float, spc: float) -> dict:
+    """The two knobs of a point; past the time-step guard the guard is
+    switched off and the run may blow up: its failure is its result."""
+    beyond = 1.0 / spc > MAX_DT_OVER_TC + 1e-12
+    return {"overlap_tol": tol, "steps_per_contact": spc,
+            **({"allow_unstable_dt": 1, "record_failure": 1} if beyond else {})}
 
-    def add(scene, engine, tol, spc, name, deck, variables, member="sweep",
-            bed_of=None, extra=None):
-        key = f"{scene}/{name}"
-        kn = sweep.derived_kn(VMAX[scene], tol, D)
-        sim = SIM_TIME[scene] or 1e-3
-        est = (900 if scene != "collision" else 32) * sim / sweep.time_step(kn, spc, E)
-        out.append(sweep_runs.Job(
-            key, deck, root / scene / name, engine, np_ranks,
-            {"overlap_tol": tol, "steps_per_contact": spc,
-             "allow_unstable_dt": 1, **variables},
-            needs=(bed_of,) if bed_of else (), bed_of=bed_of, estimate=est))
-        points.append({"key": key, "scene": scene, "engine": engine,
-                       "overlap_tol": tol, "steps_per_contact": spc,
-                       "member": member, **(extra or {})})
 
-    for engine in ("lammps", "liggghts"):
-        for tol, spc in grid("collision", engine):
-            add("collision", engine, tol, spc,
-                f"{engine}_pair_v{fmt(COLLISION_V)}_tol{fmt(tol)}_spc{fmt(spc)}",
-                "collision.in", {"kind": "pair", "v": COLLISION_V,
-                                 "vmax": COLLISION_VMAX, "copies": 16})
+def plan(settings: dict) -> list[Plan]:
+    """Every sweep point, and the noise members at the contact model's
+    default (REFERENCE): two more lattice seeds (settle), two velocity
+    jitters (hopper), the beds of the two seeds (vibrate). LAMMPS, but the
+    collision on both engines (pinned)."""
+    pin = frozenset({"engine", "overlap_tol", "steps_per_contact"})
+    out = []
+    for engine in schema.ENGINES:
+        out += [Plan("collision", {**COLLISION, "engine": engine, **knobs(t, s)}, pin)
+                for t, s in grid("collision", engine)]
+    out += [Plan("settle", {**SETTLE, **knobs(t, s)}, pin) for t, s in grid("settle")]
+    out += [Plan("settle", {**SETTLE, **knobs(*REFERENCE), "seed": seed}, pin)
+            for seed in SEEDS[1:]]
+    out += [Plan("hopper", {**HOPPER, **knobs(t, s)}, pin) for t, s in grid("hopper")]
+    out += [Plan("hopper", {**HOPPER, **knobs(*REFERENCE), "jitter": JITTER,
+                            "jitter_seed": js}, pin) for js in JITTER_SEEDS]
+    out += [Plan("vibrate", {**VIBRATE, **knobs(t, s)}, pin) for t, s in grid("vibrate")]
+    out += [Plan("vibrate", {**VIBRATE, **knobs(*REFERENCE), "bed.seed": seed}, pin)
+            for seed in SEEDS[1:]]
+    return out
 
-    def settle_name(tol, spc, seed):
-        return f"lammps_tol{fmt(tol)}_spc{fmt(spc)}_t{fmt(SETTLE_T_MAX)}_seed{seed}"
 
-    bed = f"settle/{settle_name(*REFERENCE, SEEDS[0])}"
-    beds = {s: f"settle/{settle_name(*REFERENCE, s)}" for s in SEEDS}
-    for tol, spc in grid("settle"):
-        add("settle", "lammps", tol, spc, settle_name(tol, spc, SEEDS[0]),
-            "settle.in", {"seed": SEEDS[0], "t_max": SETTLE_T_MAX})
-    for seed in SEEDS[1:]:
-        add("settle", "lammps", *REFERENCE, settle_name(*REFERENCE, seed), "settle.in",
-            {"seed": seed, "t_max": SETTLE_T_MAX}, member=f"seed {seed}")
+FIGURE = Figure("speed_accuracy", "studies", plan,
+                description="error against cost over stiffness and dt/tc, per scene")
 
-    def hopper_name(tol, spc, jseed=0):
-        j = f"_j{fmt(JITTER)}s{jseed}" if jseed else ""
-        return f"lammps_tol{fmt(tol)}_spc{fmt(spc)}_a{HOLE}_t{fmt(HOPPER_T_MAX)}{j}"
 
-    for tol, spc in grid("hopper"):
-        add("hopper", "lammps", tol, spc, hopper_name(tol, spc), "hopper.in",
-            {"a": HOLE, "t_max": HOPPER_T_MAX}, bed_of=bed)
-    for js in JITTER_SEEDS:
-        add("hopper", "lammps", *REFERENCE, hopper_name(*REFERENCE, js), "hopper.in",
-            {"a": HOLE, "t_max": HOPPER_T_MAX, "jitter": JITTER, "jitter_seed": js},
-            member=f"jitter seed {js}", bed_of=bed)
-
-    def vib_name(tol, spc, seed):
-        return (f"lammps_tol{fmt(tol)}_spc{fmt(spc)}_a{fmt(VIB_A_D)}_w{fmt(VIB_OMEGA)}"
-                f"_t{fmt(VIB_T)}_bed{seed}")
-
-    vib = {"A_D": VIB_A_D, "omega": VIB_OMEGA, "t_run": VIB_T, "H": VIB_H,
-           "floor": "moving"}
-    for tol, spc in grid("vibrate"):
-        add("vibrate", "lammps", tol, spc, vib_name(tol, spc, SEEDS[0]), "vibrate.in",
-            vib, bed_of=bed)
-    for seed in SEEDS[1:]:
-        add("vibrate", "lammps", *REFERENCE, vib_name(*REFERENCE, seed), "vibrate.in",
-            vib, member=f"bed seed {seed}", bed_of=beds[seed])
-    return out, points
+def describe(rundir: Path) -> dict:
+    """A point of the sweep: scene, engine, knobs and which member it is,
+    read from the run's params.json."""
+    params = trajectory.read_json(Path(rundir) / runner.PARAMS)
+    values = params["values"]
+    member = "sweep"
+    up = (params.get("upstream") or {}).get("given", {})
+    if params["scene"] == "settle" and int(values["seed"]) != SEEDS[0]:
+        member = f"seed {values['seed']}"
+    elif params["scene"] == "hopper" and float(values["jitter"]) > 0:
+        member = f"jitter seed {values['jitter_seed']}"
+    elif params["scene"] == "vibrate" and int(up.get("seed", SEEDS[0])) != SEEDS[0]:
+        member = f"bed seed {up['seed']}"
+    return {"scene": params["scene"], "engine": params["engine"],
+            "overlap_tol": float(values["overlap_tol"]),
+            "steps_per_contact": float(values["steps_per_contact"]), "member": member,
+            "rundir": str(rundir)}
 
 
 # ---- measurements -------------------------------------------------------------
@@ -307,33 +290,35 @@ ANALYSIS_VERSION = 2   # bump when a MEASURE function changes: cached values are
 CACHE = "speed_accuracy.json"
 
 
-def measure(point: dict, job: sweep_runs.Job, result: dict) -> dict:
+def outcome(rundir: Path) -> tuple[bool, str | None]:
+    """(finished cleanly, the recorded failure) of a sweep run."""
+    record = trajectory.read_json(Path(rundir) / runner.DONE)
+    return not record.get("failed"), record.get("failed")
+
+
+def measure(point: dict) -> dict:
     """Fill a point with its model, cost and values (or its failure). The
     values of a finished run are cached in its directory (CACHE) and reused
     while its done.json is older than the cache."""
-    scene, d = point["scene"], job.rundir
-    vmax = float(job.variables.get("vmax", VMAX[scene]))
-    kn = sweep.derived_kn(vmax, point["overlap_tol"], D)
-    dt = sweep.time_step(kn, point["steps_per_contact"], E)
-    point.update(kn=kn, dt=dt, dt_over_tc=1.0 / point["steps_per_contact"],
-                 tc_dd=dt * point["steps_per_contact"], vmax=vmax, rundir=str(d),
-                 ok=result["ok"], failure=None, values={}, errors={})
-    if not result["ok"]:
+    scene, d = point["scene"], Path(point["rundir"])
+    ok, failure = outcome(d)
+    # the model line comes before the first step: a run that blew up has it
+    model = contact.read_contact_model(d)
+    record = trajectory.read_json(d / runner.DONE)
+    point.update(kn=model["kn"], dt=model["dt"], dt_over_tc=model["dt_over_tc"],
+                 tc_dd=model["tc_dd"], vmax=model["vmax"], ok=ok, failure=None,
+                 values={}, errors={}, engine_version=record["engine_version"],
+                 np=record["np"])
+    if not ok:
         # a failed run has no cost per unit time: its last run command
         # never printed its Loop time
-        point.update(cost_s_per_tau=None, steps_per_tau=1.0 / dt,
-                     cpu_share=sweep_runs.cpu_share(d))
-        point["failure"] = (result["error"] or "").strip().splitlines()[-1][:200]
+        point.update(cost_s_per_tau=None, steps_per_tau=1.0 / model["dt"],
+                     cpu_share=cost.cpu_share(d))
+        point["failure"] = (failure or "").strip().splitlines()[-1][:200]
         return point
-    model = contact.read_contact_model(d)
-    point.update(kn=model["kn"], dt=model["dt"], dt_over_tc=model["dt_over_tc"],
-                 tc_dd=model["tc_dd"])
-    record = trajectory.read_run(d)
-    point["engine_version"] = record["engine_version"]
-    point["np"] = record["np"]
-    point.update(sweep_runs.loop_cost(d, model["dt"]))
+    point.update(cost.loop_cost(d, model["dt"]))
     cache = d / CACHE
-    if (cache.exists() and cache.stat().st_mtime >= (d / "done.json").stat().st_mtime):
+    if (cache.exists() and cache.stat().st_mtime >= (d / runner.DONE).stat().st_mtime):
         cached = json.loads(cache.read_text())
         if cached.get("version") == ANALYSIS_VERSION:
             point.update(cached["point"])
@@ -341,7 +326,7 @@ def measure(point: dict, job: sweep_runs.Job, result: dict) -> dict:
     try:
         values = MEASURE[scene](d, model)
         found = {"errors": values.pop("errors", {}), "values": values}
-    except (trajectory.TrajectoryError, AssertionError, ValueError) as err:
+    except (trajectory.DataError, ValueError) as err:
         found = {"ok": False, "failure": f"analysis: {err}"}
     point.update(found)
     runner.write_json_atomic(cache, {"version": ANALYSIS_VERSION,
@@ -349,17 +334,12 @@ def measure(point: dict, job: sweep_runs.Job, result: dict) -> dict:
     return point
 
 
-def _measure_one(args):
-    point, job, result = args
-    return measure(point, job, result)
-
-
-def measure_all(points, by_key, results, workers: int) -> list[dict]:
-    """measure() every point, `workers` at a time (reading trajectories and
+def measure_all(rundirs: list[str], workers: int) -> list[dict]:
+    """measure() every run, `workers` at a time (reading trajectories and
     finding free surfaces is most of the analysis)."""
-    work = [(p, by_key[p["key"]], results[p["key"]]) for p in points]
+    points = [describe(Path(d)) for d in rundirs]
     with cf.ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_measure_one, work, chunksize=1))
+        return list(pool.map(measure, points, chunksize=1))
 
 
 # ---- references, noise, errors ----------------------------------------------------
@@ -412,7 +392,8 @@ BED_READERS = ("hopper",)
 
 def scene_default(scene: str) -> tuple[float, float]:
     """(overlap_tol, steps_per_contact) the scene's deck runs with."""
-    return sweep.deck_defaults(DECKS / SCENE_DECK[scene])
+    spec = schema.specs(scene)
+    return float(spec["overlap_tol"].default), float(spec["steps_per_contact"].default)
 
 
 def is_setting(p: dict, setting: tuple[float, float]) -> bool:
@@ -459,7 +440,7 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float) -> dict:
                                 if out.get(r, {}).get("cheapest_within_tolerance")),
                                default=0.0)
             good = [p for p in pts if ok(p) and p["cost_s_per_tau"]
-                    and p["dt_over_tc"] <= sweep.MAX_DT_OVER_TC + 1e-12
+                    and p["dt_over_tc"] <= MAX_DT_OVER_TC + 1e-12
                     and p["kn"] >= kn_floor]
             # a collision run's timing is its start-up and every-step dump of
             # 32 disks, milliseconds that the load scrambles: rank it by steps
@@ -474,13 +455,13 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float) -> dict:
             entry = {
                 "headline": list(heads), "tolerance": tolerance,
                 "rule": "every headline error <= max(tolerance, its relative noise), "
-                        f"dt/tc <= {sweep.MAX_DT_OVER_TC:g} (the time-step guard)"
+                        f"dt/tc <= {MAX_DT_OVER_TC:g} (the time-step guard)"
                         + (", kn >= the bed readers' chosen kn" if scene == "settle" else "")
                         + "; cheapest by " + ("steps per unit time" if scene in RANK_BY_STEPS
                                               else "cost_s_per_tau"),
                 "relative_noise": nz,
                 "resolved": all(nz[o] < tolerance for o in heads),
-                "deck": SCENE_DECK[scene],
+                "deck": schema.scene(scene).deck,
                 "current_default": brief(current),
                 "current_default_within": bool(current and ok(current)),
                 "current_default_is_the_choice": bool(current and cheapest
@@ -600,7 +581,7 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict) -> No
         ax.set_xscale("log")
         ax.set_ylabel("value / stiff limit (bars: the noise of one run)")
         ax.legend(fontsize=6)
-    ax_dt.axvline(sweep.MAX_DT_OVER_TC, color="k", ls="--", lw=1)
+    ax_dt.axvline(MAX_DT_OVER_TC, color="k", ls="--", lw=1)
     ax_dt.axvline(1 / REFERENCE[1], color="k", ls=":", lw=1)
     ax_dt.set_xlabel("dt / tc")
     ax_dt.set_title(f"(e) at the default spring (overlap_tol {REFERENCE[0]:g}); "
@@ -613,81 +594,59 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict) -> No
                     fontsize=8.5)
 
 
-def main(argv=None) -> None:
-    args = sweep_runs.parse_sweep_args(
-        __doc__, "FIGURES/speed_accuracy: writes .png and .json",
-        "where the run directories go (e.g. runs/sweep)",
-        "relative error a setting may make (default 1%%)", argv)
-    root = Path(args.rundir)
-    t_start = time.time()
-    load_start = os.getloadavg()
-    job_list, points = jobs(root, args.np)
-    results = sweep_runs.execute(job_list, workers=args.jobs)
-    t_runs = time.time() - t_start
-    by_key = {j.key: j for j in job_list}
-    points = measure_all(points, by_key, results, args.jobs)
+TOLERANCE = 0.01   # the relative error a setting may make
+
+
+def main(stem: str, rundirs: list[str]) -> None:
+    points = measure_all(list(dict.fromkeys(rundirs)), workers=os.cpu_count() or 1)
     fits, noise, _ = references(points)
-    defaults = choose_defaults(points, noise, args.tolerance)
+    defaults = choose_defaults(points, noise, TOLERANCE)
 
     fig, axes = plt.subplots(2, 3, figsize=(17, 10), layout="constrained")
     for ax, scene, letter in zip(axes.ravel()[:4], OBSERVABLES, "abcd"):
-        plot_scene(ax, scene, points, noise, defaults, args.tolerance, letter)
+        plot_scene(ax, scene, points, noise, defaults, TOLERANCE, letter)
     plot_slices(axes[1, 1], axes[1, 2], points, fits, noise)
+    skipped_text = "; ".join(
+        f"{scene}: " + ", ".join(f"{p['overlap_tol']:g} at tc/{p['steps_per_contact']:g}"
+                                 for p in pts)
+        for scene, pts in skipped().items() if pts)
     fig.suptitle("Speed against accuracy of the soft (Hooke) disks: stars = the "
                  "scene deck's default, lines = Pareto "
                  f"fronts, open = below the noise (dotted), dashed grey = "
-                 f"{100 * args.tolerance:g}%, x = blew up (lost atoms)\n"
-                 f"grid: overlap_tol {', '.join(map(fmt, TOLS))} (+ {fmt(STIFF_TOL)} at tc/20 "
-                 f"for settle, hopper) x steps_per_contact {', '.join(map(fmt, STEPS))}\n"
-                 f"skipped: settings costing > {MAX_RELATIVE_COST:g}x the default "
-                 "(overlap_tol 0.01 at tc/100 and tc/40, 0.0316 at tc/100) and the stiff spring "
-                 "for the vibrated bed", fontsize=9.5)
+                 f"{100 * TOLERANCE:g}%, x = blew up (lost atoms)\n"
+                 f"grid: overlap_tol {', '.join(map(fmt, TOLS))} (+ {fmt(STIFF_TOL)} at "
+                 f"tc/{fmt(REFERENCE[1])} for settle, hopper) x steps_per_contact "
+                 f"{', '.join(map(fmt, STEPS))}\n"
+                 f"skipped (costing > {MAX_RELATIVE_COST:g}x the default): {skipped_text}",
+                 fontsize=9.5)
     for p in points:
-        p.pop("key", None)
-    figio.save(fig, args.stem, {
+        p.pop("rundir", None)
+    figio.save(fig, stem, {
         "description": "speed-accuracy sweep of decks/common/contact_model.in "
                        "(overlap_tol -> kn, steps_per_contact -> dt/tc)",
-        "cores": os.cpu_count(), "ranks_per_run": args.np, "runs_at_a_time": args.jobs,
-        "load_average_before": load_start, "load_average_after": os.getloadavg(),
-        "wall_seconds_of_the_runs_made_now": t_runs,
-        "run_totals": {scene: sweep_runs.totals(j.rundir for j in job_list
-                                                if j.key.startswith(scene + "/"))
-                       for scene in OBSERVABLES},
-        "run_totals_note": "engine CPU seconds and wall seconds of every run, summed "
-                           "when it was made (run one at a time per worker); on 2 idle "
-                           "cores the sweep takes about engine_cpu_seconds / 2 plus "
-                           "the analysis",
-        "runs_made": sum(not r["reused"] for r in results.values()),
-        "runs": len(results),
-        "cost_note": "cost_s_per_tau: the engines' Loop time (wall) per unit "
-                     "simulated time times the run's CPU share (engine CPU seconds / "
-                     "wall seconds): the loop's wall time on a core of its own; "
-                     "loop_wall_s_per_tau is the Loop time as measured. 1 rank per "
-                     "run, runs_at_a_time runs side by side on `cores` cores, shared "
-                     "with other jobs (see the load averages). steps_per_tau = 1/dt. "
-                     "The collision's cost is that of its every-step dump of 32 disks "
-                     "(it times the step count, not the physics).",
-        "tolerance": args.tolerance,
+        "ranks_per_run": 1,
+        "run_totals_note": "cost_s_per_tau: the engines' Loop time (wall) per unit "
+                           "simulated time times the run's CPU share (engine CPU seconds / "
+                           "wall seconds): the loop's wall time on a core of its own. "
+                           "steps_per_tau = 1/dt. The collision's cost is that of its "
+                           "every-step dump of 32 disks (it times the step count, not the "
+                           "physics).",
+        "runs": len(points),
+        "tolerance": TOLERANCE,
         "grid": {"overlap_tol": TOLS, "stiff_overlap_tol": STIFF_TOL,
                  "steps_per_contact": STEPS, "liggghts_overlap_tol": LIGGGHTS_TOLS,
                  "max_relative_cost": MAX_RELATIVE_COST},
         "skipped": skipped(),
-        "scenes": {"collision": {"kind": "pair", "v": COLLISION_V, "vmax": COLLISION_VMAX,
-                                 "copies": 16},
-                   "settle": {"side": 30, "t_max": SETTLE_T_MAX, "seeds": SEEDS},
-                   "hopper": {"a": HOLE, "t_max": HOPPER_T_MAX, "window": HOPPER_WINDOW,
-                              "jitter": JITTER, "jitter_seeds": JITTER_SEEDS},
-                   "vibrate": {"A_D": VIB_A_D, "omega": VIB_OMEGA, "t_run": VIB_T,
-                               "H": VIB_H, "Gamma": VIB_A_D * D * VIB_OMEGA**2 / G,
-                               "averaged_over_periods": VIB_PERIODS}},
+        "scenes": {"collision": COLLISION, "settle": {**SETTLE, "seeds": SEEDS},
+                   "hopper": {**HOPPER, "window": HOPPER_WINDOW, "jitter": JITTER,
+                              "jitter_seeds": JITTER_SEEDS},
+                   "vibrate": {**VIBRATE, "averaged_over_periods": VIB_PERIODS}},
         "fit": {"max_dt_over_tc": FIT_MAX_DT_OVER_TC, "max_overlap_tol": FIT_MAX_TOL},
         "engines": figio.engines([{"engine": p["engine"],
                                    "engine_version": p.get("engine_version")}
                                   for p in points if p["ok"]]),
         "fits": fits, "noise": noise, "defaults": defaults, "points": points,
     })
-    print(f"speed_accuracy: {len(points)} points, runs {t_runs:.0f} s, "
-          f"total {time.time() - t_start:.0f} s")
     for scene, d in defaults.items():
         ch, cur = d["cheapest_within_tolerance"], d["current_default"]
         print(f"  {scene}: default errors {cur and cur['errors']}; cheapest within: "
@@ -695,4 +654,4 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    figio.cli(main)

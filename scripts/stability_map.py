@@ -2,14 +2,14 @@
 disks are stable and accurate, stable but inaccurate, or unstable, and where
 the contact model's guards sit.
 
-    python scripts/stability_map.py FIGURES/stability_map RUNDIR [--jobs 2]
-                                    [--np 1] [--tolerance 0.01]
+    python -m scripts.stability_map FIGURES/stability_map RUNDIR...
 
 Each point is a short settling run (decks/settle.in, 900 disks, paper
 parameters, t_max T_MAX: the lattice falls and the bed takes its load in
 that time) with the guards switched off (allow_unstable_dt 1,
-allow_soft_spring 1), the spring kn given directly and overlap_tol at its
-default 0.01, so that the guards' verdict is that of a default run with
+allow_soft_spring 1), the spring kn_scale times the one the deck derives
+and overlap_tol at the contact model's default, so that the guards' verdict
+is that of a default run with
 this kn. kn runs from sqrt(10) times the impact guard's stiffness (the
 stiffness derived at overlap_tol 0.01) down by 5.5 decades in half-decade
 steps; dt/tc = 1/steps_per_contact from 0.025 to 0.67, past the Verlet limit
@@ -44,100 +44,101 @@ from __future__ import annotations
 
 import math
 import os
-import sys
-import time
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from analysis import collision, contact, settling, sweep, trajectory  # noqa: E402
-from scripts import figio, sweep_runs  # noqa: E402
+from analysis import collision, contact, cost, settling, sweep, trajectory
+from scripts import figio
+from scripts import run as runner
+from workflow import schema
+from workflow.figures import Figure, Plan
 
 T_MAX = 0.3
-E = 0.95
-D = 0.03
-G = 40.0
-SIDE = 30
-TOL = sweep.DEFAULT_OVERLAP_TOL
-VMAX = math.sqrt(2 * G * 1.0) + 3.0          # decks/settle.in's vmax_scene
-LOAD_LAYERS = math.ceil(SIDE * SIDE * D / 1.0)  # decks/settle.in's layers_scene
-SEEDS = (15485863, 32452843, 49979687)
+SEEDS = (int(schema.specs("settle")["seed"].default), 32452843, 49979687)
 COLLISION = {"kind": "pair", "v": 5.0, "vmax": 15.0, "copies": 16}
 KN_HALF_DECADES = range(1, -11, -1)           # kn = kn_guard * 10^(k/2)
 STEPS = (40, 20, 10, 5, 3, 2.5, 2, 1.5)       # dt/tc 0.025 ... 0.67
-MAX_RELATIVE_COST = 2.05  # (2: the default spring at tc/40; 0.05 for the 3-digit rounding of kn)
+MAX_RELATIVE_COST = 2.0   # the default spring at tc/40
 T_ENERGY = 0.04  # the dissipated energy is counted from here to T_MAX
+TOLERANCE = 0.01  # relative error of the dissipated energy allowed
 COLOURS = {sweep.ACCURATE: "#2ca02c", sweep.INACCURATE: "#ff9f1c",
            sweep.UNSTABLE: "#d62728"}
+# the contact model's defaults: the map's overlap_tol and the reference dt
+TOL = float(schema.specs("settle")["overlap_tol"].default)
+DEFAULT_SPC = float(schema.specs("collision")["steps_per_contact"].default)
 
 
-def kn_guard() -> tuple[float, float]:
-    """(impact, load) stiffness the deck derives at overlap_tol 0.01."""
-    delta = TOL * D
-    return VMAX**2 / delta**2, LOAD_LAYERS * G / delta
-
-
-def knfmt(kn: float) -> str:
-    return f"{kn:.3g}".replace("e+0", "e").replace("e+", "e")
+def scale(k: int) -> float:
+    """kn_scale of half-decade k: the spring over the one the deck derives
+    (the stiffer of its impact and load requirements at overlap_tol TOL)."""
+    return float(f"{10 ** (k / 2):.4g}")
 
 
 def grid() -> list[tuple[float, float]]:
-    kn_g = max(kn_guard())
-    out = []
-    for k in KN_HALF_DECADES:
-        kn = float(f"{kn_g * 10 ** (k / 2):.3g}")
-        for spc in STEPS:
-            rel = math.sqrt(kn / kn_g) * spc / sweep.DEFAULT_STEPS_PER_CONTACT
-            if rel <= MAX_RELATIVE_COST:
-                out.append((kn, spc))
-    return out
+    """(kn_scale, steps_per_contact) of the map, costly corner skipped."""
+    return [(scale(k), spc) for k in KN_HALF_DECADES for spc in STEPS
+            if math.sqrt(scale(k)) * spc / DEFAULT_SPC <= MAX_RELATIVE_COST + 1e-9]
 
 
 def reference_setting() -> tuple[float, float]:
-    kn_g = max(kn_guard())
-    return float(f"{kn_g * 10 ** (max(KN_HALF_DECADES) / 2):.3g}"), sweep.DEFAULT_STEPS_PER_CONTACT
+    return scale(max(KN_HALF_DECADES)), DEFAULT_SPC
 
 
 def default_setting() -> tuple[float, float]:
-    return float(f"{max(kn_guard()):.3g}"), sweep.DEFAULT_STEPS_PER_CONTACT
+    return 1.0, DEFAULT_SPC
 
 
-def variables(kn: float, spc: float, seed: int, guards_off: bool = True) -> dict:
-    v = {"kn": kn, "steps_per_contact": spc, "overlap_tol": TOL, "t_max": T_MAX,
-         "seed": seed, "overlap_every": max(1, int(spc // 4))}
+def point(kn_scale: float, spc: float, seed: int, guards_off: bool = True) -> dict:
+    v = {"kn_scale": kn_scale, "steps_per_contact": spc, "overlap_tol": TOL, "t_max": T_MAX,
+         "seed": seed, "overlap_every": max(1, int(spc // 4)), "record_failure": 1}
     if guards_off:
         v.update(allow_unstable_dt=1, allow_soft_spring=1)
     return v
 
 
-def name(kn: float, spc: float, seed: int) -> str:
-    return f"lammps_kn{knfmt(kn)}_spc{spc:g}_t{T_MAX:g}_seed{seed}"
+def outside_guards(kn_scale: float, spc: float) -> bool:
+    """Would a run with the guards on refuse this point? (kn_scale < 1 is a
+    spring softer than one of the two the deck derives; the guards read the
+    same numbers back, and the map checks that they refuse it.)"""
+    return kn_scale < 1.0 or spc < DEFAULT_SPC / 2 - 1e-9
 
 
-def inside_guards(kn: float, spc: float) -> bool:
-    """Would a default run (overlap_tol 0.01, guards on) accept this point?"""
-    return (1.0 / spc <= sweep.MAX_DT_OVER_TC + 1e-12
-            and sweep.impact_overlap_over_tol(kn, VMAX, TOL, D) <= 1.000001
-            and sweep.load_overlap_over_tol(kn, LOAD_LAYERS, G, TOL, D) <= 1.000001)
+def plan(settings: dict) -> list[Plan]:
+    """The map (guards off), the reference's two more seeds, one collision
+    per dt/tc, and every point outside the guards again with the guards on
+    (each must be refused before its first step)."""
+    pin = frozenset({"kn_scale", "steps_per_contact", "overlap_tol", "engine",
+                     "allow_unstable_dt", "allow_soft_spring"})
+    out = [Plan("settle", point(k, s, SEEDS[0]), pin) for k, s in grid()]
+    out += [Plan("settle", point(*reference_setting(), seed), pin) for seed in SEEDS[1:]]
+    out += [Plan("collision", {**COLLISION, "steps_per_contact": s, "allow_unstable_dt": 1,
+                               "record_failure": 1}, pin) for s in STEPS]
+    out += [Plan("settle", point(k, s, SEEDS[0], guards_off=False), pin)
+            for k, s in grid() if outside_guards(k, s)]
+    return out
+
+
+FIGURE = Figure("stability_map", "studies", plan,
+                description="stable / inaccurate / unstable over (kn, dt/tc); the guards")
 
 
 # ---- measuring one run --------------------------------------------------------------
-def records(d: Path):
+def records(d: Path, g: float):
     """(t, E, overlap_dd max, overlap_dw max) of a run, finished or not;
     E = kinetic + potential energy per disk (m = 1)."""
     t = energy = None
     dd = dw = None
     try:
         en = settling.read_columns(d / "energy.txt", 3)
-        t, energy = en[:, 0], en[:, 1] + G * en[:, 2]
-    except trajectory.TrajectoryError:
+        t, energy = en[:, 0], en[:, 1] + g * en[:, 2]
+    except trajectory.DataError:
         pass
     try:
         ov = settling.read_columns(d / "overlap.txt", 3)
         dd, dw = float(np.nanmax(ov[:, 1])), float(np.nanmax(ov[:, 2]))
-    except trajectory.TrajectoryError:
+    except trajectory.DataError:
         pass
     return t, energy, dd, dw
 
@@ -150,41 +151,52 @@ def dissipated(t, energy) -> float:
     return float(np.interp(T_ENERGY, t, energy) - np.interp(T_MAX, t, energy))
 
 
-def measure(kn, spc, seed, job, result) -> dict:
-    d = job.rundir
-    t, energy, dd, dw = records(d)
-    dt = sweep.time_step(kn, spc, E)
-    p = {"kn": kn, "steps_per_contact": spc, "dt_over_tc": 1.0 / spc, "seed": seed,
-         "dt": dt, "overlap_tol": TOL,
-         "overlap_over_tol": sweep.impact_overlap_over_tol(kn, VMAX, TOL, D),
-         "load_overlap_over_tol": sweep.load_overlap_over_tol(kn, LOAD_LAYERS, G, TOL, D),
-         "measured_overlap_over_tol": (max(x for x in (dd, dw) if x is not None) / (TOL * D)
+def spring(d: Path) -> dict:
+    """What the contact model derived and its guards judged (its CONTACT
+    SPRING line, printed before the guards: a refused run has it too)."""
+    return trajectory.read_printed(d, "CONTACT SPRING")
+
+
+def measure(d: Path) -> dict:
+    """One map run: its spring, class inputs, cost, or its failure."""
+    params = trajectory.read_json(d / runner.PARAMS)["values"]
+    record = trajectory.read_json(d / runner.DONE)
+    sp = spring(d)
+    model = contact.read_contact_model(d)
+    D, tol = model["D"], sp["overlap_tol"]
+    t, energy, dd, dw = records(d, model["g"])
+    p = {"kn": sp["kn"], "kn_scale": sp["kn_scale"],
+         "steps_per_contact": float(params["steps_per_contact"]),
+         "dt_over_tc": sp["dt_over_tc"], "seed": int(params["seed"]),
+         "dt": model["dt"], "overlap_tol": tol,
+         "overlap_over_tol": sp["impact_over_tol"],
+         "load_overlap_over_tol": sp["load_over_tol"],
+         "measured_overlap_over_tol": (max(x for x in (dd, dw) if x is not None) / (tol * D)
                                        if dd is not None else None),
          "overlap_dd_over_D": dd / D if dd is not None else None,
          "overlap_dw_over_D": dw / D if dw is not None else None,
-         "inside_guards": inside_guards(kn, spc), "rundir": str(d),
-         "failure": None if result["ok"] else
-         (result["error"] or "").strip().splitlines()[-1][:200],
+         "inside_guards": bool(sp["dt_over_tc"] <= sp["max_dt_over_tc"] + 1e-12
+                               and sp["impact_over_tol"] <= 1.000001
+                               and sp["load_over_tol"] <= 1.000001),
+         "failure": (record.get("failed") or "").strip().splitlines()[-1][:200]
+         if record.get("failed") else None,
          "dissipated": dissipated(t, energy), "t": t, "energy": energy}
-    if result["ok"]:
-        model = contact.read_contact_model(d)
-        p["kn"], p["dt"] = model["kn"], model["dt"]
-        p.update(sweep_runs.loop_cost(d, model["dt"]))
-    else:
-        p.update(cost_s_per_tau=None, steps_per_tau=1.0 / dt)
+    p.update(cost.loop_cost(d, model["dt"]) if not record.get("failed")
+             else {"cost_s_per_tau": None, "steps_per_tau": 1.0 / model["dt"]})
     return p
 
 
-def restitution_errors(rundir: Path, result: dict) -> tuple[float, float, float]:
+def restitution_errors(rundir: Path) -> tuple[float, float, float]:
     """(|phase-mean e / e - 1|, worst phase, largest e) of a collision run;
     inf when it failed (the disks blew apart)."""
-    if not result["ok"]:
+    record = trajectory.read_json(rundir / runner.DONE)
+    if record.get("failed"):
         return float("inf"), float("inf"), float("inf")
     record, traj = trajectory.load_run(rundir)
     model = contact.read_contact_model(rundir)
     try:
-        hits = collision.measure(traj, "pair", int(record["variables"]["copies"]), model["dt"])
-    except trajectory.TrajectoryError:
+        hits = collision.measure(traj, "pair", int(record["inputs"]["copies"]), model["dt"])
+    except trajectory.DataError:
         return float("inf"), float("inf"), float("inf")
     e = np.array([h.e for h in hits])
     err = e / model["e"] - 1
@@ -201,7 +213,7 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution):
     fig, (ax, ax_ov, ax_en) = plt.subplots(1, 3, figsize=(18, 6.4), layout="constrained",
                                            gridspec_kw={"width_ratios": [1.5, 1, 1]})
     x_lo, x_hi = 0.02, 0.8
-    ax.fill_between([x_lo, sweep.MAX_DT_OVER_TC], [kn_imp, kn_imp], [1e12, 1e12],
+    ax.fill_between([x_lo, guards["max_dt_over_tc"]], [kn_imp, kn_imp], [1e12, 1e12],
                     color="#2ca02c", alpha=0.08, lw=0, label="what the guards let through")
     for cls, c in COLOURS.items():
         pts = [p for p in points if p["class"] == cls]
@@ -217,12 +229,12 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution):
             tag = f"{m:.2g}" if m is not None else "?"
         ax.text(p["dt_over_tc"], p["kn"], tag, ha="center", va="center", fontsize=6,
                 zorder=4)
-    ax.axvline(sweep.MAX_DT_OVER_TC, color="k", ls="--", lw=1.4,
-               label=f"time-step guard: dt/tc = {sweep.MAX_DT_OVER_TC:g}")
+    ax.axvline(guards["max_dt_over_tc"], color="k", ls="--", lw=1.4,
+               label=f"time-step guard: dt/tc = {guards['max_dt_over_tc']:g}")
     ax.axhline(kn_imp, color="k", ls="-.", lw=1.4,
-               label=f"impact guard: overlap at vmax = 0.01 D (kn {kn_imp:.3g})")
+               label=f"impact guard: overlap at vmax = {TOL:g} D (kn {kn_imp:.3g})")
     ax.axhline(kn_load, color="k", ls=":", lw=1.4,
-               label=f"load guard: static overlap under {LOAD_LAYERS} layers = 0.01 D "
+               label=f"load guard: static overlap under {guards['load_layers']:.0f} layers = {TOL:g} D "
                      f"(kn {kn_load:.3g})")
     ax.axvline(sweep.VERLET_LIMIT, color="r", lw=0.8,
                label="Verlet limit of one contact, dt/tc = 2/pi")
@@ -236,12 +248,13 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution):
     ax.set_xlabel("dt / tc (tc: disk-disk contact time)")
     ax.set_ylabel("spring stiffness kn [m / tau^2]")
     sec = ax.secondary_yaxis("right", functions=(
-        lambda k: VMAX * np.sqrt(1.0 / np.maximum(k, 1e-30)) / (TOL * D),
-        lambda r: (VMAX / (np.maximum(r, 1e-30) * TOL * D)) ** 2))
-    sec.set_ylabel("overlap at vmax / tolerance 0.01 D (what the impact guard computes)")
+        lambda k: guards["vmax"] * np.sqrt(1.0 / np.maximum(k, 1e-30)) / (TOL * guards["D"]),
+        lambda r: (guards["vmax"] / (np.maximum(r, 1e-30) * TOL * guards["D"])) ** 2))
+    sec.set_ylabel(f"overlap at vmax / tolerance {TOL:g} D (what the impact guard computes)")
     ax.legend(fontsize=6.5, loc="lower left", framealpha=0.95, ncol=2)
-    ax.set_title("(a) 900-disk settling, t = 0-0.3, guards off. In a stable square: the "
-                 "largest overlap measured / 0.01 D;\nunstable: L lost atoms, E energy "
+    ax.set_title(f"(a) {meta['side'] ** 2:.0f}-disk settling, t = 0-{meta['t_max']:g}, guards "
+                 f"off. In a stable square: the largest overlap measured / {TOL:g} D;\n"
+                 "unstable: L lost atoms, E energy "
                  "gain, P disks passing through (a '!' would mark one the guards let through)",
                  fontsize=8.5)
 
@@ -285,7 +298,7 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution):
     ax_en.axhline(tolerance, color="grey", ls="--", lw=1)
     if np.isfinite(noise):
         ax_en.axhspan(1e-5, noise, color="grey", alpha=0.12, lw=0)
-    ax_en.axvline(sweep.MAX_DT_OVER_TC, color="k", ls="--", lw=1)
+    ax_en.axvline(guards["max_dt_over_tc"], color="k", ls="--", lw=1)
     ax_en.set_xscale("log")
     ax_en.set_yscale("log")
     ax_en.set_xticks(*DT_TICKS)
@@ -295,56 +308,41 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution):
     ax_en.set_ylabel("relative error")
     ax_en.legend(fontsize=5.5, ncol=2, loc="upper left")
     ax_en.set_title(f"(c) accuracy: bed energy dissipated (t = {T_ENERGY:g}-{T_MAX:g}) vs the\n"
-                    f"mean of {len(SEEDS)} seeds at kn {reference[0]:.3g}, dt = tc/"
+                    f"mean of {len(SEEDS)} seeds at {reference[0]:.3g} x the derived kn, dt = tc/"
                     f"{reference[1]:g} (shaded: 2 sigma seed noise);\nrestitution of one "
                     f"collision (black); -- {100 * tolerance:g}%", fontsize=8.5)
     fig.suptitle("Stability map of the soft (Hooke) disks: the settling scene, "
-                 f"overlap_tol {TOL:g}, vmax {VMAX:.3g}", fontsize=10)
+                 f"overlap_tol {TOL:g}, vmax {guards['vmax']:.3g}", fontsize=10)
     for p in points:
         p.pop("t", None)
         p.pop("energy", None)
     figio.save(fig, stem, {**meta, "guards": guards, "reference": {
-        "kn": reference[0], "steps_per_contact": reference[1]},
+        "kn_scale": reference[0], "steps_per_contact": reference[1]},
         "energy_noise": noise, "tolerance": tolerance, "points": points})
 
 
-def main(argv=None) -> None:
-    args = sweep_runs.parse_sweep_args(
-        __doc__, "FIGURES/stability_map: writes .png and .json",
-        "where the run directories go (RUNDIR/map/...)",
-        "relative error of the dissipated energy allowed (1%%)", argv)
-    root = Path(args.rundir) / "map"
-    t0 = time.time()
-    load_before = os.getloadavg()
-    settings = [(kn, spc, SEEDS[0]) for kn, spc in grid()]
-    settings += [(*reference_setting(), seed) for seed in SEEDS[1:]]
-    jobs = []
-    for kn, spc, seed in settings:
-        rel = math.sqrt(kn) * spc
-        jobs.append(sweep_runs.Job(name(kn, spc, seed), "settle.in", root / name(kn, spc, seed),
-                                   "lammps", args.np, variables(kn, spc, seed), estimate=rel))
-    # one collision per dt/tc: the contact model's own restitution error
-    # (a linear spring's e depends on dt/tc only, not on kn)
-    for spc in STEPS:
-        jobs.append(sweep_runs.Job(f"collision/{spc:g}", "collision.in",
-                                   root / "collision" / f"lammps_pair_v5_spc{spc:g}", "lammps", 1,
-                                   {**COLLISION, "steps_per_contact": spc,
-                                    "allow_unstable_dt": 1}, estimate=0.0))
-    results = sweep_runs.execute(jobs, workers=args.jobs)
-    by_key = {j.key: j for j in jobs}
-    pts = [measure(kn, spc, seed, by_key[name(kn, spc, seed)], results[name(kn, spc, seed)])
-           for kn, spc, seed in settings]
-    restitution = {spc: restitution_errors(by_key[f"collision/{spc:g}"].rundir,
-                                           results[f"collision/{spc:g}"])
-                   for spc in STEPS}
-
-    refs = [p for p in pts if (p["kn"], p["steps_per_contact"]) == reference_setting()]
+def main(stem: str, rundirs: list[str]) -> None:
+    runs = [Path(d) for d in dict.fromkeys(rundirs)]
+    scene = {d: trajectory.read_json(d / runner.PARAMS) for d in runs}
+    collisions = [d for d in runs if scene[d]["scene"] == "collision"]
+    settles = [d for d in runs if scene[d]["scene"] == "settle"]
+    guarded = [d for d in settles if scene[d]["values"]["allow_unstable_dt"] == "0"]
+    mapped = [d for d in settles if d not in guarded]
+    pts = [measure(d) for d in mapped]
+    restitution = {float(scene[d]["values"]["steps_per_contact"]): restitution_errors(d)
+                   for d in collisions}
+    ref_scale, ref_spc = reference_setting()
+    refs = [p for p in pts if math.isclose(p["kn_scale"], ref_scale)
+            and p["steps_per_contact"] == ref_spc]
     ref_values = np.array([p["dissipated"] for p in refs])
     ref_mean = float(np.mean(ref_values))
     sigma = float(np.std(ref_values, ddof=1) / ref_mean) if len(refs) > 1 else float("nan")
     # one run against the mean of len(refs): the difference scatters by
     # sigma sqrt(1 + 1/n); an error within twice that is noise
     noise = 2.0 * sigma * math.sqrt(1.0 + 1.0 / len(refs))
+    model = contact.read_contact_model(next(d for d, p in zip(mapped, pts)
+                                            if p["kn_scale"] == 1.0))
+    D = model["D"]
     for p in pts:
         p["energy_error"] = sweep.relative_error(p["dissipated"], ref_mean)
         r = restitution[p["steps_per_contact"]]
@@ -353,33 +351,30 @@ def main(argv=None) -> None:
                                   p["energy"] if p["energy"] is not None else [],
                                   None if p["overlap_dd_over_D"] is None else p["overlap_dd_over_D"] * D,
                                   None if p["overlap_dw_over_D"] is None else p["overlap_dw_over_D"] * D,
-                                  D, TOL, p["energy_error"], args.tolerance, noise,
+                                  D, TOL, p["energy_error"], TOLERANCE, noise,
                                   restitution_error=r[0], restitution_max=r[2])
         p["class"], p["why"] = cls, why
     map_pts = [p for p in pts if p["seed"] == SEEDS[0]]
-
-    # every unstable point again, guards on: each must be refused
-    guarded = []
+    # every point outside the guards, run again with the guards on: refused?
+    verdicts = {}
+    for d in guarded:
+        v = scene[d]["values"]
+        failure = trajectory.read_json(d / runner.DONE).get("failed") or ""
+        verdicts[(float(v["kn_scale"]), float(v["steps_per_contact"]))] = (
+            "refused its input" in failure,
+            failure.split("refused its input:", 1)[1].strip() if "refused its input" in failure
+            else None)
     for p in map_pts:
-        if p["class"] == sweep.UNSTABLE:
-            kn, spc = p["kn"], p["steps_per_contact"]
-            guarded.append(sweep_runs.Job(
-                f"guarded/{name(kn, spc, SEEDS[0])}", "settle.in",
-                root / "guarded" / name(kn, spc, SEEDS[0]), "lammps", 1,
-                variables(kn, spc, SEEDS[0], guards_off=False)))
-    checks = sweep_runs.execute(guarded, workers=args.jobs)
-    for p in map_pts:
-        key = f"guarded/{name(p['kn'], p['steps_per_contact'], SEEDS[0])}"
-        if key in checks:
-            err = checks[key]["error"] or ""
-            p["refused_by_guards"] = (not checks[key]["ok"]) and "GUARD FAILED" in err
-            p["guard_message"] = next((ln.strip() for ln in err.splitlines()
-                                       if "GUARD FAILED" in ln), None)
+        key = (p["kn_scale"], p["steps_per_contact"])
+        if key in verdicts:
+            p["refused_by_guards"], p["guard_message"] = verdicts[key]
     unstable = [p for p in map_pts if p["class"] == sweep.UNSTABLE]
-    kn_imp, kn_load = kn_guard()
-    guards = {"max_dt_over_tc": sweep.MAX_DT_OVER_TC, "overlap_tol": TOL,
-              "kn_impact": kn_imp, "kn_load": kn_load, "kn_default": default_setting()[0],
-              "vmax": VMAX, "load_layers": LOAD_LAYERS,
+    sp = spring(next(d for d, p in zip(mapped, pts) if p["kn_scale"] == 1.0))
+    settle_scene = trajectory.read_printed(mapped[0], "SETTLE PARAMETERS")
+    guards = {"max_dt_over_tc": sp["max_dt_over_tc"], "overlap_tol": TOL,
+              "kn_impact": sp["kn_impact"], "kn_load": sp["kn_load"], "kn_default": sp["kn"],
+              "vmax": model["vmax"], "load_layers": float(sp["kn_load"] * TOL * D / model["g"]),
+              "D": D, "g": model["g"],
               "unstable_points": len(unstable),
               "unstable_refused": sum(bool(p.get("refused_by_guards")) for p in unstable),
               "unstable_inside_guards": [(p["kn"], p["dt_over_tc"]) for p in unstable
@@ -392,19 +387,14 @@ def main(argv=None) -> None:
                                            and p["inside_guards"]]}
     meta = {"description": "stability map of decks/common/contact_model.in on "
                            "decks/settle.in, guards off",
-            "t_max": T_MAX, "side": SIDE, "e": E, "seeds": SEEDS,
-            "grid": {"kn": sorted({p["kn"] for p in map_pts}), "steps_per_contact": STEPS,
+            "t_max": T_MAX, "side": settle_scene["side"], "e": model["e"], "seeds": SEEDS,
+            "grid": {"kn_scale": sorted({p["kn_scale"] for p in map_pts}),
+                     "kn": sorted({p["kn"] for p in map_pts}), "steps_per_contact": STEPS,
                      "max_relative_cost": MAX_RELATIVE_COST},
-            "skipped": [(float(f"{max(kn_guard()) * 10 ** (k / 2):.3g}"), s)
-                        for k in KN_HALF_DECADES for s in STEPS
-                        if (float(f"{max(kn_guard()) * 10 ** (k / 2):.3g}"), s) not in grid()],
-            "cores": os.cpu_count(), "ranks_per_run": args.np, "runs_at_a_time": args.jobs,
-            "load_average_before": load_before, "load_average_after": os.getloadavg(),
-            "wall_seconds_now": time.time() - t0,
-            "run_totals": {"map": sweep_runs.totals(j.rundir for j in jobs),
-                           "guard_checks": sweep_runs.totals(j.rundir for j in guarded)},
-            "engines": figio.engines([trajectory.read_run(j.rundir) for j in jobs
-                                      if results[j.key]["ok"]]),
+            "skipped": [(scale(k), s) for k in KN_HALF_DECADES for s in STEPS
+                        if (scale(k), s) not in grid()],
+            "run_totals": {"map": cost.totals(mapped), "guard_checks": cost.totals(guarded)},
+            "engines": figio.engines([trajectory.read_json(d / runner.DONE) for d in mapped]),
             "energy_reference": {"runs": [{k: p[k] for k in ("kn", "steps_per_contact", "seed",
                                                              "dissipated")} for p in refs],
                                  "mean": ref_mean, "relative_sigma": sigma,
@@ -412,14 +402,12 @@ def main(argv=None) -> None:
             "restitution_by_steps_per_contact": {
                 f"{spc:g}": {"dt_over_tc": 1 / spc, "phase_mean_error": r[0],
                              "worst_phase_error": r[1], "e_max": r[2]}
-                for spc, r in restitution.items()}}
-    plot(args.stem, map_pts, guards, reference_setting(), noise, args.tolerance, meta,
-         restitution)
+                for spc, r in sorted(restitution.items(), reverse=True)}}
+    plot(stem, map_pts, guards, reference_setting(), noise, TOLERANCE, meta, restitution)
     print(f"stability_map: {len(map_pts)} points, {len(unstable)} unstable, "
           f"{guards['unstable_refused']} of them refused by the guards; "
-          f"unstable inside the guards: {guards['unstable_inside_guards']}; "
-          f"{time.time() - t0:.0f} s")
+          f"unstable inside the guards: {guards['unstable_inside_guards']}")
 
 
 if __name__ == "__main__":
-    main()
+    figio.cli(main)

@@ -1,71 +1,106 @@
-"""Shared fixtures: run a deck on an engine in a fresh directory."""
+"""Shared fixtures: runs built through the workflow's schema and runner.
+
+Every scene run of the tests is a workflow.schema.Run, made by
+workflow.execute in a temporary root exactly as the Snakemake rules make it
+(its directory is named by its parameters; its bed is made first when
+missing). Runner-level tests call scripts/run.py directly.
+
+Markers (pytest.ini): `engine` for tests that start LAMMPS or LIGGGHTS,
+`slow` for those that take more than about half a minute;
+`pytest -m "not engine"` runs the rest in seconds.
+"""
+import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from scripts import run as runner
+from workflow import execute, schema
+
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO))
-
-from scripts import run as runner  # noqa: E402
-
 ENGINES = runner.ENGINES
-
-
-@pytest.fixture
-def run_deck(tmp_path):
-    """run_deck(deck, engine, np=1, name=None, **variables) -> run directory.
-
-    deck is relative to decks/; raises runner.RunError when the run fails.
-    """
-    def _run(deck, engine, np=1, name=None, **variables):
-        rundir = tmp_path / (name or f"{Path(deck).stem}-{engine}-np{np}")
-        runner.run(REPO / "decks" / deck, rundir, engine, np,
-                   {k: str(v) for k, v in variables.items()}, echo=None)
-        return rundir
-    return _run
-
-
-@pytest.fixture(scope="session")
-def shared_run(tmp_path_factory):
-    """shared_run(deck, engine, np=1, **variables) -> run directory, run once
-    per session for each distinct set of arguments (settled beds feed the
-    settling tests and every hopper test)."""
-    root = tmp_path_factory.mktemp("shared")
-    done = {}
-
-    def _run(deck, engine, np=1, requires=(), **variables):
-        key = (deck, engine, np, tuple(sorted(variables.items())))
-        if key not in done:
-            name = "-".join([Path(deck).stem, engine, f"np{np}"] +
-                            [f"{k}{v}" for k, v in sorted(variables.items())
-                             if k != "bed"] + [str(len(done))])
-            rundir = root / name
-            runner.run(REPO / "decks" / deck, rundir, engine, np,
-                       {k: str(v) for k, v in variables.items()},
-                       requires=requires, echo=None)
-            done[key] = rundir
-        return done[key]
-    return _run
-
-
 SEEDS = (15485863, 32452843)  # primes > 10000, as LIGGGHTS needs
 
 
+def pytest_collection_modifyitems(items):
+    """A test that asks for an engine fixture is an engine test."""
+    engine_fixtures = {"run_scene", "shared_scene", "settled_bed", "raw_engine"}
+    for item in items:
+        if engine_fixtures & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.engine)
+
+
+def make_run(scene, engine="lammps", np=1, bed=None, **params) -> schema.Run:
+    """The Run of `scene` with these inputs (bed: its bed's own inputs)."""
+    given = {**params, **{f"bed.{k}": v for k, v in (bed or {}).items()}}
+    if engine != "lammps":
+        given["engine"] = engine
+    if np != 1:
+        given["np"] = np
+    return schema.Run.make(scene, given)
+
+
+def _runner(root):
+    def _run(scene, engine="lammps", np=1, bed=None, **params):
+        run = make_run(scene, engine, np, bed, **params)
+        execute.execute(run, root, upstream=True)
+        return run.path(root)
+    return _run
+
+
+@pytest.fixture
+def run_scene(tmp_path):
+    """run_scene(scene, engine, np=1, bed={...}, **inputs) -> run directory,
+    made in this test's own root."""
+    return _runner(tmp_path / "runs")
+
+
 @pytest.fixture(scope="session")
-def settled_bed(shared_run):
-    """settled_bed(engine, seed=SEEDS[0], np=1, **variables) -> run directory
-    of decks/settle.in at the paper's parameters."""
-    def _bed(engine, seed=SEEDS[0], np=1, **variables):
-        return shared_run("settle.in", engine, np, seed=seed, **variables)
+def shared_scene(tmp_path_factory):
+    """The same, in one root for the whole session: a run with the same
+    parameters is made once (settled beds feed most tests)."""
+    root = tmp_path_factory.mktemp("shared") / "runs"
+    made = {}
+    run = _runner(root)
+
+    def _shared(scene, engine="lammps", np=1, bed=None, **params):
+        key = str(make_run(scene, engine, np, bed, **params))
+        if key not in made:
+            made[key] = run(scene, engine, np, bed, **params)
+        return made[key]
+    return _shared
+
+
+@pytest.fixture(scope="session")
+def settled_bed(shared_scene):
+    """settled_bed(engine, seed=SEEDS[0], np=1, **inputs) -> run directory
+    of decks/settle.in (the paper's parameters unless given)."""
+    def _bed(engine, seed=SEEDS[0], np=1, **params):
+        if seed != SEEDS[0]:
+            params["seed"] = seed
+        return shared_scene("settle", engine, np, **params)
     return _bed
+
+
+@pytest.fixture
+def raw_engine(tmp_path):
+    """raw_engine(deck, engine, **variables) -> (exit status, output): the
+    engine started on a deck as a user would start it by hand, with none of
+    the runner's checks, to test the decks' own guards."""
+    def _raw(deck, engine, **variables):
+        cmd, env = runner.engine_command(engine, 1, REPO / "decks" / deck,
+                                         {k: str(v) for k, v in variables.items()})
+        out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True,
+                             timeout=300)
+        return out.returncode, out.stdout + out.stderr
+    return _raw
 
 
 def run_notebook(name: str, **env) -> str:
     """Execute notebooks/NAME (jupytext percent format: plain Python) with
     the environment variables given; return its output, fail on error."""
     import os
-    import subprocess
     result = subprocess.run([sys.executable, str(REPO / "notebooks" / name)],
                             cwd=REPO, env=dict(os.environ, MPLBACKEND="Agg", **env),
                             capture_output=True, text=True, timeout=600)

@@ -66,16 +66,14 @@ def test_disks_resting_on_the_corner_are_supports():
     assert left[0] and right[1] and not left[1] and not right[0]
 
 
-def test_friction_jams_a_small_hole_and_the_arch_spans_it(shared_run, settled_bed):
+def test_friction_jams_a_small_hole_and_the_arch_spans_it(shared_scene):
     """a = 3 D, mu = 0.5 (disks and walls): the flow stops within t = 1 with
     an arch over the hole. Frictionless, the same hole keeps flowing for as
     long (measured: no jam, ~120 disks out per tau)."""
     from analysis import hopper
 
-    bed = settled_bed("lammps")
-    runs = {mu: hopper.load(shared_run("hopper.in", "lammps", requires=[bed],
-                                       bed=bed / "bed.data", a=3, mu=mu,
-                                       mu_wall=mu, t_max=1.0, t_quiet=0.1))
+    runs = {mu: hopper.load(shared_scene("hopper", "lammps", a=3, mu=mu,
+                                         mu_wall=mu, t_max=1.0, t_quiet=0.1))
             for mu in (0.5, 0.0)}
     jam = runs[0.5]
     assert int(jam.result["ended"]) == 2  # jammed

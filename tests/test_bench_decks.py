@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from analysis import collision, contact, trajectory
-from conftest import runner
+from analysis import collision, contact, cost, trajectory
+from workflow import schema
 from scripts import bench
 
 COPIES = 16
@@ -28,11 +28,10 @@ def restitutions(rundir, kind):
 
 
 @pytest.mark.parametrize("kind", ["pair", "wall"])
-def test_granular_gives_the_same_restitution(run_deck, kind):
+def test_granular_gives_the_same_restitution(run_scene, kind):
     """Every one of the 16 contact phases gives the same e (to 0.1%) on
     pair granular as on gran/hooke, and the runs did use the two styles."""
-    runs = {style: run_deck("collision.in", "lammps", name=f"{kind}-{style}",
-                            kind=kind, v=5.0, vmax=15.0, copies=COPIES,
+    runs = {style: run_scene("collision", "lammps", kind=kind, v=5.0, vmax=15.0, copies=COPIES,
                             lammps_pair=style)
             for style in ("auto", "granular")}
     model, e_hooke = restitutions(runs["auto"], kind)
@@ -44,21 +43,21 @@ def test_granular_gives_the_same_restitution(run_deck, kind):
         assert "pair granular," in (runs["granular"] / "screen.log").read_text()
 
 
-def test_unknown_lammps_pair_is_refused(run_deck):
-    with pytest.raises(runner.RunError, match="Label"):
-        run_deck("collision.in", "lammps", lammps_pair="hertz")
+def test_unknown_lammps_pair_is_refused(run_scene):
+    with pytest.raises(schema.ParameterError, match="lammps_pair must be one of auto, granular"):
+        run_scene("collision", "lammps", lammps_pair="hertz")
 
 
-def test_chute_keeps_every_sphere(run_deck):
+def test_chute_keeps_every_sphere(run_scene):
     """A few steps on 1 rank: all 32,000 spheres remain, the flowing ones
     accelerate down the chute at g sin(26 deg) (the bottom layer is frozen,
     and the settle-in is not part of the measurement)."""
     settle, steps = 5, 10
-    rundir = run_deck("chute.in", "lammps", steps=steps, settle_steps=settle)
+    rundir = run_scene("chute", "lammps", steps=steps, settle_steps=settle)
     result = trajectory.read_printed(rundir, "CHUTE RESULT")
     assert result["atoms"] == 32000
     assert result["flowing"] == 32000 - 40 * 20
-    assert [a for _, _, a in bench.loop_lines(rundir)] == [32000, 32000]
+    assert [a for _, _, a in cost.loop_lines(rundir)] == [32000, 32000]
     t = (settle + steps) * 1e-4
     assert result["vx_flow"] == pytest.approx(math.sin(math.radians(26)) * t,
                                               rel=0.01)
@@ -67,6 +66,8 @@ def test_chute_keeps_every_sphere(run_deck):
     assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
 
 
-def test_chute_refuses_liggghts(run_deck):
-    with pytest.raises(runner.RunError, match="LAMMPS only"):
-        run_deck("chute.in", "liggghts", steps=1)
+def test_chute_refuses_liggghts(run_scene, raw_engine):
+    with pytest.raises(schema.ParameterError, match="runs on lammps only"):
+        run_scene("chute", "liggghts", steps=1)
+    status, out = raw_engine("chute.in", "liggghts", steps=1)
+    assert status != 0 and "decks/chute.in is LAMMPS only" in out

@@ -26,6 +26,7 @@ import pytest
 from analysis import beverloo, trajectory
 from conftest import REPO, runner
 from scripts import checkpoint
+from workflow import schema
 
 # ---- synthetic: the fits -----------------------------------------------------
 G, D = 40.0, 0.03
@@ -187,17 +188,31 @@ T_RUN, T_SKIP = 0.6, 0.2
 
 
 @pytest.fixture(scope="module")
-def silo(shared_run):
+def silo(shared_scene):
     """silo(engine, t_run) -> SiloRun of the small silo, each run once."""
     cache = {}
 
     def _run(engine, t_run=T_RUN, np_ranks=1):
         key = (engine, t_run, np_ranks)
         if key not in cache:
-            rundir = shared_run("silo.in", engine, np_ranks, t_run=t_run, **SMALL)
+            rundir = shared_scene("silo", engine, np_ranks, t_run=t_run, **SMALL)
             cache[key] = beverloo.load(rundir)
         return cache[key]
     return _run
+
+
+def check_frames(run, traj):
+    """Every disk of every frame is in play or parked, and the disks parked
+    in a frame are the exits logged before it less the disks fed back by
+    then (a frame is written at a check, before that check's exits are
+    parked and fed: the counts of the check before it)."""
+    assert np.all(np.isin(traj.types, (1, 2)))
+    log_steps = np.rint(run.log["t"] / run.model["dt"]).astype(int)
+    for k in range(traj.n_frames):
+        before = np.flatnonzero(log_steps < traj.steps[k])
+        fed = int(run.log["n_inserted"][before[-1]]) if before.size else 0
+        exited = int(np.sum(run.exits.step < traj.steps[k]))
+        assert int(np.sum(traj.types[k] == 2)) == exited - fed, traj.steps[k]
 
 
 def check_bookkeeping(run):
@@ -207,9 +222,8 @@ def check_bookkeeping(run):
     # beverloo.load has checked N at every check; every frame too:
     traj = trajectory.read_dump(run.path / "traj.dump")
     assert traj.n_atoms == N and traj.n_frames >= 5
-    in_play = (traj.types == 1).sum(axis=1)
+    check_frames(run, traj)
     parked = (traj.types == 2).sum(axis=1)
-    assert np.all(in_play + parked == N)
     # the head is constant: fewer than one row's worth out of play at a time
     assert parked.max() < run.scene["per_row"]
     # disks were fed back: all exits but those parked now came back as rows
@@ -266,31 +280,35 @@ def test_silo_on_liggghts(silo):
     check_bookkeeping(silo("liggghts", t_run=0.25))
 
 
-def test_skipped_feeds_keep_every_disk(run_deck):
+def test_skipped_feeds_keep_every_disk(run_scene):
     """With the lid only 4 D above the bed, the dilating bed leaves no room
     for a new row so often that more than two rows' worth of exits wait
     below the floor; they are parked in rows (before, one row of them ran
     past the box and create_atoms silently dropped the rest), and every
     check and frame still holds every disk (beverloo.load checks it)."""
-    rundir = run_deck("silo.in", "lammps", N=1000, width=25, a=10, a_max=10,
+    rundir = run_scene("silo", "lammps", N=1000, width=25, a=10, a_max=10,
                       t_run=0.3, lid_gap=4)
     run = beverloo.load(rundir)
     table = np.loadtxt(rundir / "silo.txt", ndmin=2)
     assert int(run.result["feed_skipped"]) > 0
     assert table[:, 2].max() > 2 * run.scene["per_row"]
     traj = trajectory.read_dump(rundir / "traj.dump")
-    assert np.all((traj.types == 1).sum(axis=1) + (traj.types == 2).sum(axis=1) == run.N)
+    assert traj.n_atoms == run.N
+    check_frames(run, traj)
 
 
-def test_bad_silo_input_is_refused(run_deck):
-    cases = (({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
-             ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),
-             ({"a": 12, "a_max": 10}, "wider than a_max"),
-             ({"N": 50, "width": 25}, "too short for a steady flow"),
-             ({"feed_gap": 0.9}, "feed_gap"))
-    for k, (variables, message) in enumerate(cases):
+def test_bad_silo_input_is_refused(run_scene):
+    """Ranges by the schema, before any engine; the geometry by the deck's
+    guards, before the first step."""
+    for variables, message in (({"a": 12, "a_max": 10}, "a_max = 10 is out of range"),
+                               ({"feed_gap": 0.9}, "feed_gap = 0.9 is out of range")):
+        with pytest.raises(schema.ParameterError, match=message):
+            run_scene("silo", "lammps", **variables)
+    for variables, message in (({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
+                               ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),
+                               ({"N": 50, "width": 25}, "too short for a steady flow")):
         with pytest.raises(runner.RunError, match=message):
-            run_deck("silo.in", "lammps", name=f"bad{k}", **variables)
+            run_scene("silo", "lammps", **variables)
 
 
 # ---- a killed silo resumes from its checkpoint --------------------------------

@@ -10,7 +10,7 @@ SMALL_BED = {"side": 20}  # 400 disks, 12 layers: cheap enough for the tests
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_a_tap_restarts_a_jammed_hole(shared_run, settled_bed, engine):
+def test_a_tap_restarts_a_jammed_hole(shared_scene, engine):
     """A 2 D hole with friction (mu = 0.5) jams: it did in all 20 members of
     `make clogging` (without friction in only half of them, so that a
     frictionless bed is no reliable start). Tapping the silo (two periods
@@ -19,9 +19,8 @@ def test_a_tap_restarts_a_jammed_hole(shared_run, settled_bed, engine):
     resumes: more disks leave after the first jam, and no disk is lost or
     counted twice through it. (Measured: jams after 2 and 3 disks on LAMMPS
     and LIGGGHTS, 16 and 21 out after the two taps.)"""
-    bed = settled_bed(engine, **SMALL_BED)
-    rundir = shared_run("hopper.in", engine, requires=[bed], bed=bed / "bed.data",
-                        a=2, mu=0.5, mu_wall=0.5, n_stirs=2, t_max=1.5, t_quiet=0.1)
+    rundir = shared_scene("hopper", engine, bed=SMALL_BED, a=2, mu=0.5, mu_wall=0.5,
+                          n_stirs=2, t_max=1.5, t_quiet=0.1)
     run = hopper.load(rundir)  # checks conservation in every frame
     outcome = clogging.read_outcome(rundir)
     assert 1 <= len(outcome.jams) <= 2

@@ -28,13 +28,12 @@ def m_eff(model, kind):
 
 @pytest.mark.parametrize("kind", ["pair", "wall"])
 @pytest.mark.parametrize("engine", ENGINES)
-def test_head_on(run_deck, engine, kind):
+def test_head_on(run_scene, engine, kind):
     """e within 0.1% at every speed and the same at every speed; tc within
     1% of theory; peak overlap within 5% of v sqrt(m_eff/kn)."""
     mean_e = []
     for v in SPEEDS:
-        rundir = run_deck("collision.in", engine, name=f"{kind}-{v}",
-                          kind=kind, v=v, vmax=max(SPEEDS), copies=COPIES)
+        rundir = run_scene("collision", engine, kind=kind, v=v, vmax=max(SPEEDS), copies=COPIES)
         model, hits = collisions(rundir, kind)
         e = np.array([h.e for h in hits])
         assert np.allclose([h.speed for h in hits], v, rtol=1e-6)
@@ -53,11 +52,11 @@ def test_head_on(run_deck, engine, kind):
 
 @pytest.mark.parametrize("kind", ["pair", "wall"])
 @pytest.mark.parametrize("engine", ENGINES)
-def test_oblique_keeps_tangential_velocity(run_deck, engine, kind):
+def test_oblique_keeps_tangential_velocity(run_scene, engine, kind):
     """Frictionless: the tangential relative velocity survives a 30 degree
     impact (to 0.1%; the pair's normal turns slightly during the contact),
     and the normal one is still reduced by e."""
-    rundir = run_deck("collision.in", engine, kind=kind, v=5.0,
+    rundir = run_scene("collision", engine, kind=kind, v=5.0,
                       impact_angle=30.0, copies=COPIES)
     model, hits = collisions(rundir, kind)
     for h in hits:
@@ -66,15 +65,14 @@ def test_oblique_keeps_tangential_velocity(run_deck, engine, kind):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_dt_sweep(run_deck, engine):
+def test_dt_sweep(run_scene, engine):
     """e drifts and finally gains energy as dt/tc grows; the guard's limit
     (max_dt_over_tc, at which the deck still runs) is in the accurate region:
     phase-averaged e within 0.1%, every collision within 1%, e < 1."""
     steps = [40, 20, 10, 5, 3, 2, 1.5]
     mean_err, worst = [], []
     for spc in steps:
-        rundir = run_deck("collision.in", engine, name=f"spc{spc}",
-                          kind="pair", steps_per_contact=spc,
+        rundir = run_scene("collision", engine, kind="pair", steps_per_contact=spc,
                           allow_unstable_dt=1, copies=COPIES)
         model, hits = collisions(rundir, "pair")
         err = np.array([h.e for h in hits]) / model["e"] - 1

@@ -13,16 +13,15 @@ from conftest import ENGINES
 MU, G, V0 = 0.5, 40.0, 1.0
 
 
-def slide(run_deck, engine, kind):
-    rundir = run_deck("slide.in", engine, name=kind, kind=kind, v0=V0,
-                      mu_wall=MU, g=G)
+def slide(run_scene, engine, kind):
+    rundir = run_scene("slide", engine, kind=kind, v0=V0, mu_wall=MU, g=G)
     t, vx, w, y = settling.read_columns(rundir / "slide.txt", 4).T
     return t, vx, w * (0.5 * 0.03)  # omega R, R = D/2
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_sliding_disk_decelerates_at_mu_g_then_rolls(run_deck, engine):
-    t, v, spin = slide(run_deck, engine, "slide")
+def test_sliding_disk_decelerates_at_mu_g_then_rolls(run_scene, engine):
+    t, v, spin = slide(run_scene, engine, "slide")
     t_roll = V0 / (MU * G * 3)  # v0 - mu g t = 2 mu g t
     sliding = (t > 0.1 * t_roll) & (t < 0.9 * t_roll)
     slope = np.polyfit(t[sliding], v[sliding], 1)[0]
@@ -33,14 +32,14 @@ def test_sliding_disk_decelerates_at_mu_g_then_rolls(run_deck, engine):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_rolling_disk_keeps_rolling(run_deck, engine):
-    t, v, spin = slide(run_deck, engine, "roll")
+def test_rolling_disk_keeps_rolling(run_scene, engine):
+    t, v, spin = slide(run_scene, engine, "roll")
     assert np.allclose(v, V0, rtol=1e-3)
     assert np.allclose(-spin, V0, rtol=1e-3)
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_frictionless_floor_lets_it_slide(run_deck, engine):
-    rundir = run_deck("slide.in", engine, kind="slide", v0=V0, mu_wall=0.0, g=G)
+def test_frictionless_floor_lets_it_slide(run_scene, engine):
+    rundir = run_scene("slide", engine, kind="slide", v0=V0, mu_wall=0.0, g=G)
     t, v, w, y = settling.read_columns(rundir / "slide.txt", 4).T
     assert np.allclose(v, V0, rtol=1e-6) and np.allclose(w, 0.0, atol=1e-9)

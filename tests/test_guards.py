@@ -1,40 +1,70 @@
-"""Bad input is refused before any step, with a message that names it."""
+"""Bad input is refused before any step, with a message that names it and
+its valid values: by the parameter schema (workflow.schema, from the decks'
+annotations) before an engine starts, and by the decks' own guards when an
+engine is started on a deck by hand."""
 import pytest
 
-from conftest import ENGINES, REPO, runner
+from conftest import ENGINES, REPO, make_run, runner
+from workflow import schema
 
-# (deck variables, words the GUARD FAILED message must contain)
-BAD_PHYSICS = [
+# (inputs, words the schema's message must contain)
+BAD_INPUTS = [
+    ({"e": 0.0}, "e must be a number in (0, 1]"),
+    ({"e": 1.2}, "e = 1.2 is out of range"),
+    ({"e": "ten"}, "e = 'ten' is not valid"),
+    ({"D": 0.0}, "D must be a number in (0, 0.5)"),
+    ({"g": -9.8}, "g = -9.8 is out of range"),
+    ({"copies": 2.5}, "copies must be a whole number"),
+    ({"kind": "side"}, "kind must be one of pair, wall"),
+    ({"restitution": 0.5}, "unknown input 'restitution'"),
+]
+
+
+@pytest.mark.parametrize("inputs,message", BAD_INPUTS, ids=[m for _, m in BAD_INPUTS])
+def test_schema_refuses_bad_inputs(inputs, message):
+    with pytest.raises(schema.ParameterError) as err:
+        make_run("collision", **inputs)
+    assert message in str(err.value)
+
+
+# (deck variables, words the deck's GUARD FAILED message must contain)
+DECK_GUARDS = [
     ({"e": 0.0}, "restitution e = 0"),
-    ({"e": 1.2}, "restitution e = 1.2"),
-    ({"D": 0.0}, "diameter D = 0"),
     ({"D": -0.03}, "diameter D = -0.03"),
     ({"g": -9.8}, "gravity g = -9.8"),
     ({"steps_per_contact": 5}, "time step too large"),
     ({"kn": 1.0e5}, "too soft for vmax"),
-    ({"kn": 2.0e6, "vmax": 0.1, "g": 40, "load_layers": 30},
-     "too soft for the load"),
+    ({"kn": 2.0e6, "vmax": 0.1, "g": 40, "load_layers": 30}, "too soft for the load"),
 ]
 
 
-@pytest.mark.parametrize("variables,message", BAD_PHYSICS,
-                         ids=[m for _, m in BAD_PHYSICS])
+@pytest.mark.parametrize("variables,message", DECK_GUARDS, ids=[m for _, m in DECK_GUARDS])
 @pytest.mark.parametrize("engine", ENGINES)
-def test_contact_guards(run_deck, tmp_path, engine, variables, message):
+def test_deck_guards_stop_a_hand_started_engine(raw_engine, engine, variables, message):
+    """The decks refuse by themselves, with a deliberate stop (decks/ENGINE/
+    refuse.in), not an engine error: no 'Unknown command' line follows."""
+    status, out = raw_engine("collision.in", engine, **variables)
+    assert status != 0
+    assert "GUARD FAILED" in out and message in out
+    assert "Unknown command" not in out and "Loop time" not in out
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_guard_refusal_reads_as_a_refusal(run_scene, engine):
+    """Through the runner, a guard's stop is reported as the deck refusing
+    its input, with the guard's message alone."""
     with pytest.raises(runner.RunError) as err:
-        run_deck("collision.in", engine, name="bad", **variables)
-    assert "GUARD FAILED" in str(err.value)
-    assert message in str(err.value)
-    # refused before the first step: no trajectory, no done.json
-    assert not (tmp_path / "bad" / "traj.dump").exists()
-    assert not (tmp_path / "bad" / "done.json").exists()
+        run_scene("collision", engine, steps_per_contact=5)
+    text = str(err.value)
+    assert "collision.in refused its input: steps_per_contact = 5" in text
+    assert "ERROR" not in text
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_guard_passes_good_input(run_deck, engine):
+def test_guard_passes_good_input(run_scene, engine):
     """The same deck with the load guard satisfied by a stiffer spring."""
-    rundir = run_deck("collision.in", engine, kn=2.0e7, vmax=0.1, v=0.1,
-                      g=40, load_layers=30)
+    rundir = run_scene("collision", engine, kn=2.0e7, vmax=0.1, v=0.1,
+                       g=40, load_layers=30)
     assert (rundir / "done.json").exists()
 
 

@@ -12,32 +12,32 @@ import pytest
 
 from analysis import hopper, trajectory
 from conftest import ENGINES, SEEDS, run_notebook, runner
+from workflow import schema
 
 T_MAX = 0.8  # long enough for the steady stage of a 10 D hole (t ~ 0.1-0.9)
 
 
 @pytest.fixture(scope="module")
-def discharge(shared_run, settled_bed):
+def discharge(shared_scene):
     """discharge(engine, a, seed, np) -> HopperRun, each run once."""
     cache = {}
 
     def _run(engine, a=10, seed=SEEDS[0], np=1, t_max=T_MAX):
         key = (engine, a, seed, np, t_max)
         if key not in cache:
-            bed = settled_bed(engine, seed=seed)
-            rundir = shared_run("hopper.in", engine, np, requires=[bed],
-                                bed=bed / "bed.data", a=a, t_max=t_max)
+            rundir = shared_scene("hopper", engine, np, bed={"seed": seed}, a=a,
+                                  t_max=t_max)
             cache[key] = hopper.load(rundir)
         return cache[key]
     return _run
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_floor_with_hole(run_deck, engine):
+def test_floor_with_hole(run_scene, engine):
     """Beside the hole a disk bounces with e; over the middle it falls
     through untouched; at the edge it rebounds from the corner, along the
     normal from the corner to its centre."""
-    rundir = run_deck("floor_probe.in", engine, a=10, v=3.0, offset=0.3)
+    rundir = run_scene("floor_probe", engine, a=10, v=3.0, offset=0.3)
     record, traj = trajectory.load_run(rundir)
     model = trajectory.read_printed(rundir, "CONTACT MODEL")
     v0, v1 = traj.vel[0], traj.vel[-1]
@@ -107,24 +107,26 @@ def test_engines_agree(discharge):
     assert rate["liggghts"] == pytest.approx(rate["lammps"], rel=0.15), summary
 
 
-def test_bad_hole_is_refused(run_deck, settled_bed):
-    bed = settled_bed("lammps")
-    for a, message in ((40, "not narrower than the box"), (0, "must be > 0")):
-        with pytest.raises(runner.RunError, match=message):
-            run_deck("hopper.in", "lammps", name=f"bad{a}", bed=bed / "bed.data", a=a)
+def test_bad_hole_is_refused(run_scene):
+    """The schema refuses a hole no wider than a disk before anything runs;
+    the deck's guard refuses one as wide as the box (it needs D and L)."""
+    with pytest.raises(schema.ParameterError, match="no wider than one disk"):
+        run_scene("hopper", "lammps", a=1)
+    with pytest.raises(runner.RunError, match="not narrower than the box"):
+        run_scene("hopper", "lammps", bed={"side": 10}, a=40)
 
 
 def test_missing_or_truncated_outputs(discharge, tmp_path):
     src = discharge("lammps").path  # a finished run, to damage a copy of
     for name in ("done.json", "screen.log", "traj.dump"):
         (tmp_path / name).write_bytes((src / name).read_bytes())
-    with pytest.raises(trajectory.TrajectoryError, match="exits.dump: missing exit log"):
+    with pytest.raises(trajectory.DataError, match="exits.dump: missing exit log"):
         hopper.load(tmp_path)
     lines = (src / "exits.dump").read_text().splitlines(True)
     cut = next(k for k in range(len(lines) - 1, 0, -1)
                if lines[k - 1].startswith("ITEM: ATOMS") and lines[k][0].isdigit())
     (tmp_path / "exits.dump").write_text("".join(lines[:cut]))
-    with pytest.raises(trajectory.TrajectoryError, match="exits.dump: truncated"):
+    with pytest.raises(trajectory.DataError, match="exits.dump: truncated"):
         hopper.load(tmp_path)
 
 
@@ -148,5 +150,5 @@ def test_exit_crossing_extrapolation():
     t = dict(zip(exits.id, exits.t))
     assert t[7] == pytest.approx(1000 * dt - s_true, rel=1e-9)
     assert t[8] == pytest.approx(1000 * dt - slow_y / slow_vy, rel=1e-9)
-    with pytest.raises(trajectory.TrajectoryError, match="not falling"):
+    with pytest.raises(trajectory.DataError, match="not falling"):
         hopper.exits_at_crossing(np.array([[1000, 9, 0.5, -0.01, 0.0, 0.2]]), dt, g)

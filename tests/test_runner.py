@@ -14,10 +14,10 @@ RUN_PY = [sys.executable, str(REPO / "scripts" / "run.py")]
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_two_ranks_make_one_two_rank_job(run_deck, engine):
+def test_two_ranks_make_one_two_rank_job(run_scene, engine):
     """NP=2 is one job on a 2-rank grid, not two serial copies (each of
     which would report a 1 by 1 by 1 grid)."""
-    rundir = run_deck("collision.in", engine, np=2)
+    rundir = run_scene("collision", engine, np=2)
     record = trajectory.read_run(rundir)
     grid = record["processor_grid"]
     assert grid[0] * grid[1] * grid[2] == 2
@@ -27,6 +27,7 @@ def test_two_ranks_make_one_two_rank_job(run_deck, engine):
     assert record["engine_version"].startswith(engine.upper())
 
 
+@pytest.mark.engine
 @pytest.mark.parametrize("np_ranks", [1, 2])
 @pytest.mark.parametrize("engine", ENGINES)
 def test_failing_deck_shows_engine_error(tmp_path, engine, np_ranks):
@@ -60,6 +61,7 @@ run 100000000
 """
 
 
+@pytest.mark.engine
 def test_killed_run_is_not_done(tmp_path):
     """Kill the runner mid-run: the engine dies with it, no done.json is
     written, and a previous done.json was removed when the run started."""
@@ -89,6 +91,7 @@ def test_killed_run_is_not_done(tmp_path):
     assert left.returncode == 1, "the engine outlived the runner"
 
 
+@pytest.mark.engine
 def test_an_engine_left_running_is_not_joined(tmp_path):
     """A runner killed with SIGKILL cannot take its engine down: a new run
     in that directory refuses to start while the old engine's process group
@@ -107,23 +110,3 @@ def test_an_engine_left_running_is_not_joined(tmp_path):
         orphan.wait()
     runner.run(deck, rundir, "lammps", 1, echo=None)
     assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
-
-
-def make(*args, cwd=REPO):
-    return subprocess.run(["make", "--no-print-directory", *args], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
-
-
-def test_make_reruns_unfinished_runs(tmp_path):
-    """make takes a run as finished only through its done.json: with the
-    record gone (as after a kill) and the other outputs left, it reruns."""
-    runs = f"RUNS={tmp_path}"
-    target = f"{tmp_path}/collision/lammps_pair_v5_spc20/done.json"
-    first = make(runs, target)
-    assert first.returncode == 0, first.stderr
-    assert make("-q", runs, target).returncode == 0  # up to date
-    os.remove(target)
-    assert (tmp_path / "collision/lammps_pair_v5_spc20/traj.dump").exists()
-    assert make("-q", runs, target).returncode == 1  # must be rebuilt
-    again = make(runs, target)
-    assert again.returncode == 0 and "run.py" in again.stdout

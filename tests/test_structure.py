@@ -86,8 +86,8 @@ def test_settle_time():
 
 
 def test_read_columns_refuses_bad_tables(tmp_path):
-    with pytest.raises(settling.TrajectoryError, match="missing file"):
+    with pytest.raises(settling.DataError, match="missing file"):
         settling.read_columns(tmp_path / "energy.txt", 3)
     (tmp_path / "energy.txt").write_text("# t ke y\n0 1 0.5\n0.1 0.5\n")
-    with pytest.raises((settling.TrajectoryError, ValueError)):
+    with pytest.raises((settling.DataError, ValueError)):
         settling.read_columns(tmp_path / "energy.txt", 3)

@@ -80,7 +80,7 @@ def test_active_boundary_of_a_known_wedge():
     assert a_right == pytest.approx(60.0, abs=3.0)
 
 
-def test_real_discharge(shared_run, settled_bed):
+def test_real_discharge(shared_scene):
     """A 8 D hole with friction mu = 0.5 (the fig3 run, shortened): the dip's
     bottom descends, and the flowing region meets the resting lattice along
     lines near the lattice's 60 degrees (measured 64-65 at the contact
@@ -88,10 +88,8 @@ def test_real_discharge(shared_run, settled_bed):
     50-75)."""
     from analysis import hopper
 
-    bed = settled_bed("lammps")
-    run = hopper.load(shared_run("hopper.in", "lammps", requires=[bed],
-                                 bed=bed / "bed.data", a=8, mu=0.5, mu_wall=0.5,
-                                 t_max=0.8, t_quiet=0.1))
+    run = hopper.load(shared_scene("hopper", "lammps", a=8, mu=0.5, mu_wall=0.5,
+                                   t_max=0.8, t_quiet=0.1))
     D, L = run.model["D"], run.scene["L"]
     bottoms = []
     for frac in (0.05, 0.15, 0.25, 0.35):

@@ -32,22 +32,22 @@ def test_truncated_dump_is_refused(collision_run, tmp_path):
     lines = (collision_run / "traj.dump").read_text().splitlines(True)
     cut = tmp_path / "traj.dump"
     cut.write_text("".join(lines[:-2]))  # a killed run's last frame
-    with pytest.raises(trajectory.TrajectoryError, match=f"{cut}: truncated"):
+    with pytest.raises(trajectory.DataError, match=f"{cut}: truncated"):
         trajectory.read_dump(cut)
 
 
 def test_missing_or_empty_dump_is_refused(tmp_path):
-    with pytest.raises(trajectory.TrajectoryError, match="missing trajectory"):
+    with pytest.raises(trajectory.DataError, match="missing trajectory"):
         trajectory.read_dump(tmp_path / "traj.dump")
     (tmp_path / "traj.dump").write_text("")
-    with pytest.raises(trajectory.TrajectoryError, match="empty trajectory"):
+    with pytest.raises(trajectory.DataError, match="empty trajectory"):
         trajectory.read_dump(tmp_path / "traj.dump")
 
 
 def test_unfinished_run_is_refused(collision_run, tmp_path):
     for name in ("traj.dump", "screen.log"):
         (tmp_path / name).write_bytes((collision_run / name).read_bytes())
-    with pytest.raises(trajectory.TrajectoryError, match="has not finished"):
+    with pytest.raises(trajectory.DataError, match="has not finished"):
         trajectory.load_run(tmp_path)
     (tmp_path / "done.json").write_text(json.dumps({"engine": "lammps"}))
     assert trajectory.load_run(tmp_path)[1].n_atoms == 3
@@ -56,5 +56,5 @@ def test_unfinished_run_is_refused(collision_run, tmp_path):
 def test_printed_parameters(collision_run):
     model = trajectory.read_printed(collision_run, "CONTACT MODEL")
     assert model["e"] == 0.95 and model["dt"] > 0
-    with pytest.raises(trajectory.TrajectoryError, match="no NO SUCH line"):
+    with pytest.raises(trajectory.DataError, match="no NO SUCH line"):
         trajectory.read_printed(collision_run, "NO SUCH")

@@ -13,7 +13,7 @@ from conftest import ENGINES, SEEDS, run_notebook
     ("moving", 0.0, 0.25), ("moving", 2.0, 0.25),
     ("stationary", 2.0, 0.25), ("stationary", 8.0, 0.25),
     ("stationary", 8.0, 0.75), ("stationary", 2.0, 0.75)])
-def test_floor_imparts_its_velocity(run_deck, engine, floor, v_in, phase):
+def test_floor_imparts_its_velocity(run_scene, engine, floor, v_in, phase):
     """A disk falling at v_in meets the floor when its velocity is
     v_w = A omega sin(2 pi phase) and leaves at e v_in + (1 + e) v_w, within
     the 0.5% of a single soft collision (tests/test_contact.py; measured
@@ -21,7 +21,7 @@ def test_floor_imparts_its_velocity(run_deck, engine, floor, v_in, phase):
     which does not move but passes on the same momentum. When that would
     send the disk down (v_in = 2 against a floor receding at 3), the
     stationary floor only stops it."""
-    rundir = run_deck("floor_kick.in", engine, A_D=0.5, omega=200.0, floor=floor,
+    rundir = run_scene("floor_kick", engine, A_D=0.5, omega=200.0, floor=floor,
                       v_in=v_in, phase=phase)
     _, traj = trajectory.load_run(rundir)
     kick = trajectory.read_printed(rundir, "FLOOR KICK")
@@ -36,7 +36,7 @@ def test_floor_imparts_its_velocity(run_deck, engine, floor, v_in, phase):
 
 
 @pytest.fixture(scope="module")
-def vibrated(shared_run, settled_bed):
+def vibrated(shared_scene):
     """vibrated(engine, A_D, omega, floor, t_run, seed, **variables) ->
     (summary, trajectory, model, scene), each run once."""
     cache = {}
@@ -45,10 +45,8 @@ def vibrated(shared_run, settled_bed):
              **variables):
         key = (engine, A_D, omega, floor, t_run, seed, tuple(sorted(variables.items())))
         if key not in cache:
-            bed = settled_bed(engine, seed=seed)
-            rundir = shared_run("vibrate.in", engine, requires=[bed],
-                                bed=bed / "bed.data", A_D=A_D, omega=omega,
-                                floor=floor, t_run=t_run, **variables)
+            rundir = shared_scene("vibrate", engine, bed={"seed": seed}, A_D=A_D,
+                                  omega=omega, floor=floor, t_run=t_run, **variables)
             cache[key] = vibration.load(rundir)
         return cache[key]
     return _run
@@ -175,11 +173,11 @@ def test_density_profile_of_a_triangular_packing():
 
 def test_truncated_record_is_refused(tmp_path):
     """A vibrate.txt cut short (a line with missing columns) is refused."""
-    from analysis.trajectory import TrajectoryError
+    from analysis.trajectory import DataError
     f = tmp_path / "vibrate.txt"
     f.write_text("# t floor_y floor_vy ke_per_disk y_cm contacts_per_disk\n"
                  "0 0 0 0 0.3 4\n0.01 0.001 0.1\n")
-    with pytest.raises(TrajectoryError, match="truncated"):
+    with pytest.raises(DataError, match="truncated"):
         vibration.read_record(f)
 
 
