@@ -32,11 +32,11 @@ BUILD = $(PY) -m workflow.build --set "$(MAKEOVERRIDES)" $(if $(STUDY),--study $
   $(if $(DRY_RUN),--dry-run)
 
 FIGURE_TARGETS := contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging \
-                  speed-accuracy stability-map beverloo paper-table
+                  speed-accuracy stability-map beverloo silo-depth paper-table
 TIERS := figures studies fidelity all
 
-.PHONY: help venv liggghts $(FIGURE_TARGETS) $(TIERS) run bench test test-fast \
-        test-cluster docs lab clean-runs
+.PHONY: help venv liggghts $(FIGURE_TARGETS) $(TIERS) run bench bench-tiers test \
+        test-fast test-cluster docs lab clean-runs
 
 help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
@@ -44,11 +44,12 @@ help:
 	@echo "  make figures     the paper's figures: contact settle fig1 fig3-fig7 (every core)"
 	@echo "  make studies     beyond the paper: onset clogging speed-accuracy stability-map"
 	@echo "  make beverloo    the 2D Beverloo law from 2e4-disk silos (tens of core-minutes)"
-	@echo "  make fidelity    what the paper leaves open: paper-table (D = 0.02-0.03) ..."
+	@echo "  make fidelity    what the paper leaves open: paper-table (D = 0.02-0.03), silo-depth"
 	@echo "  make all         every tier"
 	@echo "  make FIGURE      one figure: $(FIGURE_TARGETS)"
 	@echo "  make run RUN=SCENE/NAME   one run, e.g. RUN=hopper/a~7"
 	@echo "  make bench       benchmark: the scenes, LAMMPS's chute and lj, 1 and 2 ranks"
+	@echo "  make bench-tiers benchmark: the wall time of each tier from an empty RUNS"
 	@echo "  make test        the whole test suite, on both engines"
 	@echo "  make test-fast   the tests that start no engine (seconds)"
 	@echo "  make test-cluster  a small study through a local SLURM cluster, against local"
@@ -91,7 +92,13 @@ run: | $(VENV_OK) $(LIGGGHTS_OK)
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench: | $(VENV_OK) $(LIGGGHTS_OK)
-	$(PY) -m scripts.bench $(FIGURES)/bench $(RUNS)/bench
+	$(PY) -m workflow.build bench --runs $(RUNS)/bench --figures $(FIGURES) --cores 1 \
+	  -- --forcerun settle silo chute bench_lj figure_bench
+
+# the tiers' wall times from an empty RUNS, in the order a fresh clone builds them
+TIER_ORDER ?= figures studies beverloo
+bench-tiers: | $(VENV_OK) $(LIGGGHTS_OK)
+	$(PY) -m scripts.bench_tiers $(FIGURES)/bench_tiers $(RUNS) $(TIER_ORDER)
 
 # ---- tests -------------------------------------------------------------------
 test: $(VENV_OK) $(LIGGGHTS_OK)

@@ -93,6 +93,48 @@ def profiles(traj, floor_y: np.ndarray, frames: np.ndarray, D: float,
             "temperature": temperature}
 
 
+def contacts_begun(pair_frames: list[np.ndarray]) -> np.ndarray:
+    """Contacts that begin between each frame and the next: the pairs of a
+    frame that the frame before did not have. pair_frames: (P_k, 2) disk ids
+    of the pairs in contact in frame k (either order). Frames must be closer
+    than the shortest contact, or a contact could begin and end unseen."""
+    out = np.zeros(max(len(pair_frames) - 1, 0), dtype=int)
+    before = None
+    for k, pairs in enumerate(pair_frames):
+        pairs = np.sort(np.asarray(pairs, dtype=np.int64).reshape(-1, 2), axis=1)
+        now = set(map(tuple, pairs.tolist()))
+        if before is not None:
+            out[k - 1] = len(now - before)
+        before = now
+    return out
+
+
+def collision_events_rate(pair_frames: list[np.ndarray], frame_dt: float,
+                          n_disks: int) -> float:
+    """Disk-disk collisions per disk per unit time [1/T], counted as the
+    paper counts collisions, as events: contacts that begin, each involving
+    two disks, over the frames' span (frame_dt [T] apart)."""
+    begun = contacts_begun(pair_frames)
+    span = frame_dt * len(begun)
+    return float(2.0 * begun.sum() / (n_disks * span)) if span > 0 else float("nan")
+
+
+def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int]:
+    """(pair frames, time between frames [T], disks) of a vibrate.in run with
+    a contacts window (contacts.dump, the VIBRATE CONTACTS line)."""
+    from . import trajectory
+    rundir = Path(rundir)
+    info = trajectory.read_printed(rundir, "VIBRATE CONTACTS")
+    dump = trajectory.read_text_dump(rundir / "contacts.dump", "contact dump",
+                                     allow_empty=True)
+    cols = list(dump.columns)
+    if len(cols) < 2:
+        raise trajectory.DataError(f"{rundir / 'contacts.dump'}: expected two id columns")
+    ids = np.stack([dump[cols[0]], dump[cols[1]]], axis=1)
+    frames = [ids[dump.frame == k] for k in range(dump.n_frames)]
+    return frames, info["every"] * info["dt"], int(info["n_disks"])
+
+
 def collision_rate(contacts_per_disk: np.ndarray, tc: float) -> np.ndarray:
     """Collisions per disk per unit time [1/T] from the mean number of
     disk-disk contacts a disk has: a binary collision keeps a disk in

@@ -1,150 +1,164 @@
-"""Benchmark `bench`: engines, pair styles and ranks on one scene, beside
-LAMMPS's own granular chute benchmark.
+"""Benchmark `bench`: the scenes per atom-step, on both engines and 1 and 2
+ranks, against LAMMPS's own benchmarks as published and this machine.
 
-    python scripts/bench.py FIGURES/bench BENCHDIR [--chute-steps N] [NAME=VALUE ...]
+    make bench   (python -m workflow.build bench, one run at a time, rerun)
+    python -m scripts.bench FIGURES/bench RUNDIR...
 
-Runs, one after another so that no two share the cores:
-  - the settling run decks/settle.in (900 disks, paper parameters, or the
-    deck variables NAME=VALUE given) on LAMMPS gran/hooke (the decks'
-    frictionless default), LAMMPS pair granular with the same frictionless
-    Hooke contact (-v lammps_pair granular) and LIGGGHTS hooke/stiffness,
-    each on 1 and 2 ranks, in BENCHDIR/settle/<configuration>_np<ranks>;
+The runs (plan), every one remade by `make bench` and run alone:
+  - the settling run decks/settle.in (900 disks, the deck's defaults) on
+    LAMMPS gran/hooke (the frictionless default), LAMMPS pair granular with
+    the same frictionless contact (lammps_pair granular) and LIGGGHTS
+    hooke/stiffness, each on 1 and 2 ranks;
   - the constant-head silo decks/silo.in at the size of `make beverloo`
-    (20 000 disks, 80 D wide, a = 10 D, SILO_VARIABLES) on LAMMPS (comm_style
-    tiled with rcb balancing) and LIGGGHTS (a static split along y), on 1
-    and 2 ranks, in BENCHDIR/silo/<engine>_np<ranks>: the speed-up from 1
-    to 2 ranks of one large silo (issue 9);
-  - decks/chute.in (32,000 spheres, the system of LAMMPS's bench/in.chute,
-    LAMMPS only) on 1 and 2 ranks, in BENCHDIR/chute/lammps_np<ranks>,
-    timing N steps (the deck's default unless --chute-steps is given).
-Prints a table of wall time, loop time, steps and atom-steps per second
-(from the engines' own "Loop time" lines, so start-up is left out; for the
-chute only its timed run, not the settle-in before it) and saves the
-numbers and a bar chart as FIGURES/bench.png and .json.
+    (20 000 disks, 80 D wide, a = 10 D, SILO) on LAMMPS (comm_style tiled,
+    rcb) and LIGGGHTS (a static split along y), on 1 and 2 ranks;
+  - decks/chute.in, LAMMPS's bench/in.chute (32 000 spheres, its contact
+    model, time step and neighbour settings) from a flowing state made once
+    by the deck's own start (CHUTE_STATE; not remade), on 1 and 2 ranks;
+  - decks/bench_lj.in, LAMMPS's bench/in.lj, the machine's calibration, on
+    1 and 2 ranks.
+The figure: atom-steps per second from the engines' own "Loop time" lines
+(start-up left out; for the chute only its timed run), each scene as a
+ratio to the chute of the same bench, the chute and lj as ratios to their
+published logs (PUBLISHED), with the neighbours per atom beside the
+published ones, and the speed-up from 1 to 2 ranks with the timing
+breakdown (Pair / Neigh / Comm / Output / Modify) of every run.
 """
 from __future__ import annotations
 
-import argparse
 import os
 import re
-import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from analysis import trajectory
+from analysis import cost, trajectory
 from scripts import figio
 from scripts import run as runner
+from workflow.figures import ALL_PINNED, Figure, Plan
 
-LOOP = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps "
-                  r"with (\d+) atoms")
 RANKS = (1, 2)
-# one `make beverloo` silo (its BEV_* defaults), run for a short while: the
-# pile starts draining at t = 0, so every step is a production step
-SILO_VARIABLES = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05,
-                  "steps_per_contact": 10, "vmax_factor": 1.5}
+# one `make beverloo` silo, run for a short while: the pile starts draining
+# at t = 0, so every step is a production step
+SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "steps_per_contact": 10}
+# the chute's flowing state: its own lattice start flowed for 10 T
+CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
+CHUTE = {"settle_steps": 200, "steps": 1000}
+LJ = {"steps": 500}
+# LAMMPS's published 1-rank logs of the two benchmarks (lammps/lammps
+# bench/log.15Jul25.chute.fixed.g++.1 and log.15Jul25.lj.fixed.g++.1)
+PUBLISHED = {
+    "chute": {"log": "bench/log.15Jul25.chute.fixed.g++.1", "atom_steps_per_second": 20.593e6,
+              "neighbours_per_atom": 3.5979062, "neighbour_builds_per_100_steps": 2},
+    "bench_lj": {"log": "bench/log.15Jul25.lj.fixed.g++.1", "atom_steps_per_second": 3.752e6,
+                 "neighbours_per_atom": 37.588531, "neighbour_builds_per_100_steps": 5},
+}
+CONFIGURATIONS = (   # (scene, label, inputs)
+    ("settle", "LAMMPS gran/hooke", {}),
+    ("settle", "LAMMPS granular (frictionless hooke)", {"lammps_pair": "granular"}),
+    ("settle", "LIGGGHTS hooke/stiffness", {"engine": "liggghts"}),
+    ("silo", "LAMMPS silo (tiled, rcb)", SILO),
+    ("silo", "LIGGGHTS silo (static split)", {**SILO, "engine": "liggghts"}),
+    ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}),
+    ("bench_lj", "LAMMPS lj (calibration)", LJ),
+)
+SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 
 
-class Config:
-    """One benchmarked configuration: a deck on an engine with variables."""
-
-    def __init__(self, name, label, scene, deck, engine, pair_style,
-                 variables=None, timed="all"):
-        self.name = name              # directory name and table label
-        self.label = label            # the figure's legend
-        self.scene = scene            # settle | chute
-        self.deck = runner.DECKS / deck
-        self.engine = engine
-        self.pair_style = pair_style  # what the contacts run on, for the record
-        self.variables = dict(variables or {})
-        # "all": the scene's whole run is the measurement (the settling run
-        # is many short run commands); "last": only the last run command
-        self.timed = timed
+def plan(settings: dict) -> list[Plan]:
+    # every setting, NP too, leaves the benchmark alone
+    return [Plan(scene, {**inputs, "np": n}, ALL_PINNED | {"np"})
+            for scene, _, inputs in CONFIGURATIONS for n in RANKS]
 
 
-def configurations(settle_vars: dict, chute_vars: dict,
-                   silo_vars: dict = SILO_VARIABLES) -> list[Config]:
-    return [
-        Config("lammps-gran-hooke", "LAMMPS gran/hooke", "settle",
-               "settle.in", "lammps", "gran/hooke", settle_vars),
-        Config("lammps-granular", "LAMMPS granular (frictionless hooke)",
-               "settle", "settle.in", "lammps", "granular hooke",
-               {**settle_vars, "lammps_pair": "granular"}),
-        Config("liggghts", "LIGGGHTS hooke/stiffness", "settle", "settle.in",
-               "liggghts", "gran hooke/stiffness", settle_vars),
-        Config("lammps", "LAMMPS silo (tiled, rcb)", "silo", "silo.in",
-               "lammps", "gran/hooke", silo_vars),
-        Config("liggghts", "LIGGGHTS silo (static split)", "silo", "silo.in",
-               "liggghts", "gran hooke/stiffness", silo_vars),
-        Config("lammps", "LAMMPS gran/hooke/history (chute)", "chute",
-               "chute.in", "lammps", "gran/hooke/history", chute_vars,
-               timed="last"),
-    ]
+FIGURE = Figure("bench", "bench", plan,
+                description="atom-steps per second of the scenes, LAMMPS's chute and lj")
 
 
-def loop_lines(rundir: Path) -> list[tuple[float, int, int]]:
-    """(loop seconds, steps, atoms) of each run command of a run."""
-    out = []
-    for line in (rundir / "screen.log").read_text(errors="replace").splitlines():
-        if m := LOOP.search(line):
-            out.append((float(m.group(1)), int(m.group(3)), int(m.group(4))))
-    if not out:
-        raise trajectory.DataError(f"{rundir}: no Loop time line")
+def label_of(scene: str, inputs: dict) -> str:
+    engine = inputs.get("engine", "lammps")
+    for sc, label, conf in CONFIGURATIONS:
+        if sc == scene and conf.get("engine", "lammps") == engine and \
+                conf.get("lammps_pair", "auto") == inputs.get("lammps_pair", "auto"):
+            return label
+    return f"{scene} {engine}"
+
+
+def breakdown(rundir: Path) -> dict:
+    """Seconds per section of the engine's timing table, summed over the
+    run commands timed (the chute: its last one)."""
+    text = (Path(rundir) / runner.SCREEN).read_text(errors="replace")
+    out = {k: 0.0 for k in SECTIONS}
+    for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)\s*\|"
+                         r"\s*([\d.eE+-]+)?", text, flags=re.M):
+        out[m.group(1)] += float(m.group(3) or m.group(2))
     return out
 
 
-def measure(config: Config, d: Path) -> dict:
-    record = trajectory.read_run(d)
-    loops = loop_lines(d)
-    if config.timed == "last":
-        loops = loops[-1:]
+def neighbours(rundir: Path) -> dict:
+    """Neighbours per atom and list builds of the last run command."""
+    text = (Path(rundir) / runner.SCREEN).read_text(errors="replace")
+    per_atom = re.findall(r"Ave neighs/atom = ([\d.eE+-]+)", text)
+    builds = re.findall(r"Neighbor list builds = (\d+)", text)
+    return {"neighbours_per_atom": float(per_atom[-1]) if per_atom else None,
+            "neighbour_builds": int(builds[-1]) if builds else None}
+
+
+def measure(rundir: Path) -> dict:
+    record = trajectory.read_run(rundir)
+    params = trajectory.read_json(Path(rundir) / runner.PARAMS)
+    loops = cost.loop_lines(rundir)
+    if params["scene"] in ("chute", "bench_lj"):
+        loops = loops[-1:]          # the timed run alone
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
     atom_steps = sum(n * a for _, n, a in loops)
-    return {"configuration": f"{config.scene}/{config.name}",
-            "label": config.label,
-            "scene": config.scene, "engine": record["engine"],
-            "engine_version": record["engine_version"],
-            "pair_style": config.pair_style, "np": record["np"],
+    return {"configuration": f"{params['scene']}/{label_of(params['scene'], params['given'])}",
+            "label": label_of(params["scene"], params["given"]),
+            "scene": params["scene"], "engine": record["engine"],
+            "engine_version": record["engine_version"], "np": record["np"],
             "atoms": round(atom_steps / steps), "steps": steps,
             "loop_seconds": seconds, "wall_seconds": record["wall_seconds"],
             "atom_steps_per_second": atom_steps / seconds,
-            "rundir": str(d)}
+            "timing_breakdown_seconds": breakdown(rundir), **neighbours(rundir),
+            "run": params["name"]}
 
 
-def main(argv=None) -> None:
-    args = parse_args(argv)
-    chute_vars = {} if args.chute_steps is None else {"steps": args.chute_steps}
-    rows = []
-    for config in configurations(args.variables, chute_vars):
-        for np_ranks in RANKS:
-            d = Path(args.benchdir) / config.scene / f"{config.name}_np{np_ranks}"
-            print(f"bench: {config.scene} {config.name} on {np_ranks} "
-                  "rank(s) ...", flush=True)
-            try:
-                runner.run(config.deck, d, config.engine, np_ranks,
-                           config.variables, echo=None)
-            except runner.RunError as err:
-                sys.exit(f"bench: {err}")
-            rows.append(measure(config, d))
-    report(args.stem, rows, args.variables, chute_vars)
+def main(stem: str, rundirs: list[str]) -> None:
+    rows = [measure(Path(d)) for d in dict.fromkeys(rundirs)]
+    chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
+    for r in rows:
+        r["over_chute_same_ranks"] = r["atom_steps_per_second"] / chute[r["np"]] \
+            if r["np"] in chute else None
+        pub = PUBLISHED.get(r["scene"])
+        if pub and r["np"] == 1:
+            r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
+    report(stem, rows)
 
 
-def report(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None:
-    print(f"{'configuration':26s} {'ranks':>5s} {'wall s':>8s} {'loop s':>8s} "
-          f"{'steps':>9s} {'atom-steps/s':>13s}")
+def report(stem: str, rows: list[dict]) -> None:
+    print(f"{'configuration':52s} {'ranks':>5s} {'loop s':>8s} {'steps':>9s} "
+          f"{'atom-steps/s':>13s} {'/ chute':>8s} {'neigh/atom':>10s}")
     for scene in dict.fromkeys(r["scene"] for r in rows):
         ranked = sorted((r for r in rows if r["scene"] == scene),
                         key=lambda r: -r["atom_steps_per_second"])
         for r in ranked:
-            print(f"{r['configuration']:26s} {r['np']:5d} "
-                  f"{r['wall_seconds']:8.1f} {r['loop_seconds']:8.1f} "
-                  f"{r['steps']:9d} {r['atom_steps_per_second']:13.3g}")
+            print(f"{r['configuration']:52s} {r['np']:5d} {r['loop_seconds']:8.1f} "
+                  f"{r['steps']:9d} {r['atom_steps_per_second']:13.3g} "
+                  f"{r['over_chute_same_ranks'] or float('nan'):8.2f} "
+                  f"{r['neighbours_per_atom'] or float('nan'):10.2f}")
         print(f"{scene}: fastest {ranked[0]['configuration']} on "
               f"{ranked[0]['np']} rank(s)")
     for config, gain in speed_ups(rows).items():
         print(f"{config}: 2 ranks / 1 rank = {gain:.2f}")
-    plot(stem, rows, variables, chute_vars)
+    for r in rows:
+        if "over_published_1_rank" in r:
+            pub = PUBLISHED[r["scene"]]
+            print(f"{r['scene']}: {r['atom_steps_per_second']:.3g} atom-steps/s on 1 rank, "
+                  f"{r['over_published_1_rank']:.2f} of the published "
+                  f"{pub['atom_steps_per_second']:.4g} ({pub['log']}); neighbours per atom "
+                  f"{r['neighbours_per_atom']:.3g} (published {pub['neighbours_per_atom']:.3g})")
+    plot(stem, rows)
 
 
 def speed_ups(rows: list[dict]) -> dict:
@@ -153,7 +167,7 @@ def speed_ups(rows: list[dict]) -> dict:
     return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
 
 
-def plot(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None:
+def plot(stem: str, rows: list[dict]) -> None:
     """Bars in run order, the settling configurations then the chute after a
     gap; one colour per configuration, 2 ranks hatched."""
     fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
@@ -185,39 +199,15 @@ def plot(stem: str, rows: list[dict], variables: dict, chute_vars: dict) -> None
         atoms = next(r["atoms"] for r in rows if r["scene"] == scene)
         label = {"settle": f"settling run, {atoms} disks (2D)",
                  "silo": f"silo, {atoms} disks (2D)",
-                 "chute": f"LAMMPS chute benchmark, {atoms} spheres (3D)"}.get(
-                     scene, scene)
+                 "chute": f"LAMMPS chute, {atoms} spheres (3D)",
+                 "bench_lj": f"LAMMPS lj, {atoms} atoms (3D)"}.get(scene, scene)
         ax.text(sum(xs) / len(xs), 1.01, label, ha="center", va="bottom",
                 fontsize=9, transform=ax.get_xaxis_transform())
-    figio.save(fig, stem, {"cores": os.cpu_count(),
-                           "settle_variables": variables,
-                           "chute_variables": chute_vars,
-                           "silo_variables": SILO_VARIABLES,
+    figio.save(fig, stem, {"cores": os.cpu_count(), "silo": SILO, "chute": CHUTE,
+                           "chute_state": CHUTE_STATE, "lj": LJ, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
                            "engines": figio.engines(rows), "runs": rows})
 
 
-def parse_args(argv=None):
-    parser = argparse.ArgumentParser(
-        description=__doc__.split("\n\n")[0],
-        formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("stem", help="FIGURES/bench: writes .png and .json")
-    parser.add_argument("benchdir", help="where the run directories go")
-    parser.add_argument("--chute-steps", type=int, default=None,
-                        help="steps of the chute's timed run "
-                             "(default: decks/chute.in's)")
-    parser.add_argument("variables", nargs="*", metavar="NAME=VALUE",
-                        help="variables of decks/settle.in, e.g. t_max=0.05")
-    # intermixed: NAME=VALUE may come after --chute-steps
-    args = parser.parse_intermixed_args(argv)
-    bad = [v for v in args.variables if "=" not in v]
-    if bad:
-        parser.error(f"not NAME=VALUE: {' '.join(bad)}")
-    if args.chute_steps is not None and args.chute_steps < 1:
-        parser.error(f"--chute-steps {args.chute_steps} must be >= 1")
-    args.variables = dict(v.split("=", 1) for v in args.variables)
-    return args
-
-
 if __name__ == "__main__":
-    main()
+    figio.cli(main)

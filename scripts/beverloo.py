@@ -36,6 +36,7 @@ from workflow.figures import Figure, Plan
 T_RUN = {5: 1.75, 7: 1.1, 10: 0.75, 14: 0.6, 20: 0.55, 30: 0.55}
 SILO = {"N": 20000, "width": 80, "steps_per_contact": 10}
 SKIP_SCALE = 3.0
+LATTICE_GAP = 0.01          # decks/silo.in's default: rows of disks 1.01 D apart
 
 
 def t_run(a: float) -> float:
@@ -44,15 +45,34 @@ def t_run(a: float) -> float:
     return float(f"{np.interp(np.log(a), np.log(holes), [T_RUN[h] for h in holes]):.3g}")
 
 
+def per_row(width: float) -> int:
+    """Disks per lattice row of a silo `width` D wide (decks/silo.in)."""
+    return int(np.floor(width / (1.0 + LATTICE_GAP) - 0.5))
+
+
+def silo_of(a: float, min_holes_across: float) -> dict:
+    """The silo for hole a: 80 D wide, or min_holes_across holes wide if
+    that is wider, with as many disks as keep the 80 D silo's rows (the
+    same head), on 2 ranks (a wider silo has up to 3 times the disks)."""
+    width = max(SILO["width"], min_holes_across * a)
+    if width == SILO["width"]:
+        return SILO
+    rows = int(np.ceil(SILO["N"] / per_row(SILO["width"])))
+    return {**SILO, "width": float(f"{width:g}"), "N": per_row(width) * rows, "np": 2}
+
+
 def plan(settings: dict) -> list[Plan]:
-    return [Plan("silo", {**SILO, "a": a, "t_run": t_run(a), "seed": seed})
+    return [Plan("silo", {**silo_of(a, settings["min_holes_across"]), "a": a,
+                          "t_run": t_run(a), "seed": seed})
             for seed in settings["seeds"] for a in settings["holes"]]
 
 
 FIGURE = Figure("beverloo", "beverloo", plan, settings={
-    "holes": tuple(float(h) for h in T_RUN), "seeds": (15485863, 32452843)},
-    description="beyond the paper: the 2D Beverloo law from 2e4-disk silos "
-                "(HOLES, SEEDS; MU=0.5 for the frictional silo)")
+    "holes": tuple(float(h) for h in T_RUN), "seeds": (15485863, 32452843),
+    "min_holes_across": 0.0},
+    description="beyond the paper: the 2D Beverloo law from 2e4-disk silos (HOLES, SEEDS; "
+                "MU=0.5 for the frictional silo; MIN_HOLES_ACROSS=8 widens the silo for "
+                "the wide holes)")
 
 N_BLOCKS = 10
 

@@ -29,6 +29,10 @@ from workflow.figures import Figure, Plan
 # an 8 D hole with friction, run until the flow stops
 DRAIN = {"a": 8, "mu": 0.5, "mu_wall": 0.5, "t_max": 5, "t_quiet": 0.1}
 DISPERSITY = 0.15           # the disordered bed's diameters: D (1 -+ 0.15)
+# the experiments' angles of repose the paper compares with: glass beads
+# (Jaeger, Liu and Nagel 1989, its ref. [3]: 15-20 degrees) and its own
+# experiment at Lehigh (about 40 degrees)
+EXPERIMENTS = {"reported (ref. [3])": (15.0, 20.0), "Lehigh experiment": (40.0, 40.0)}
 
 
 def plan(settings: dict) -> list[Plan]:
@@ -39,17 +43,19 @@ def plan(settings: dict) -> list[Plan]:
     mu_wall = settings.get("mu_wall", DRAIN["mu_wall"])
     seed = settings.get("seed", schema.specs("settle")["seed"].default)
     lattice = frozenset({"bed.dispersity", "bed.mu", "bed.mu_wall"})
+    disordered = {**DRAIN, "bed.dispersity": DISPERSITY, "bed.dispersity_seed": seed}
     return [
         Plan("hopper", DRAIN, lattice),
         Plan("hopper", {**DRAIN, "bed.mu": mu, "bed.mu_wall": mu_wall},
              frozenset({"bed.dispersity"})),
-        Plan("hopper", {**DRAIN, "bed.dispersity": DISPERSITY, "bed.dispersity_seed": seed},
-             frozenset({"bed.mu", "bed.mu_wall"})),
-    ]
+        Plan("hopper", disordered, frozenset({"bed.mu", "bed.mu_wall"})),
+    ] + [Plan("hopper", {**disordered, "mu_roll": mr}, frozenset({"bed.mu", "bed.mu_wall"}))
+         for mr in settings["mu_rolls"]]
 
 
-FIGURE = Figure("fig3", "paper", plan,
-                description="free surface, tip and repose angles (8 D hole, MU)")
+FIGURE = Figure("fig3", "paper", plan, settings={"mu_rolls": (0.02, 0.05, 0.1, 0.2, 0.3)},
+                description="free surface, tip and repose angles (8 D hole, MU); the "
+                            "angle of repose against the rolling resistance MU_ROLLS")
 
 N_PROFILES = 7
 ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
@@ -90,12 +96,20 @@ def extract(run: hopper.HopperRun) -> dict:
 
 
 def main(stem: str, rundirs: list[str]) -> None:
-    runs = [hopper.load(d) for d in rundirs]
+    loaded = [hopper.load(d) for d in dict.fromkeys(rundirs)]
+    runs = [r for r in loaded if r.model.get("mu_roll", 0.0) == 0.0]
+    rolling = sorted((r for r in loaded if r.model.get("mu_roll", 0.0) > 0.0),
+                     key=lambda r: r.model["mu_roll"])
     names = ["lattice bed", "bed settled with friction",
              "polydisperse bed"][: len(runs)]
     results = [extract(r) for r in runs]
-    fig, axes = plt.subplots(len(runs), 2, figsize=(13, 4.6 * len(runs)),
+    repose = [dict(extract(r), mu_roll=r.model["mu_roll"]) for r in rolling]
+    fig, axes = plt.subplots(len(runs) + bool(rolling), 2,
+                             figsize=(13, 4.6 * (len(runs) + bool(rolling))),
                              layout="constrained", squeeze=False)
+    if rolling:
+        plot_repose(axes[-1], rolling, repose, results[names.index("polydisperse bed")]
+                    if "polydisperse bed" in names[:len(results)] else None)
     for (ax_p, ax_a), run, res, name in zip(axes, runs, results, names):
         D, L = run.model["D"], run.scene["L"]
         cmap = plt.get_cmap("viridis")
@@ -153,7 +167,52 @@ def main(stem: str, rundirs: list[str]) -> None:
         "engine_version": runs[0].record["engine_version"],
         "parameters": runs[0].model, "a_over_D": runs[0].a,
         "active_speed_over_sqrt_gD": ACTIVE_SPEED,
+        "rolling_resistance": [{"mu_roll": r["mu_roll"],
+                                "repose_angle_deg": r["repose_angle_deg"],
+                                "flanks_deg": [r["tips"][-1]["left"], r["tips"][-1]["right"]],
+                                "disks_left": r["disks_left"]} for r in repose],
+        "experiments_repose_deg": EXPERIMENTS,
     })
+
+
+def plot_repose(axes, rolling, repose, without) -> None:
+    """The residual piles of the polydisperse bed against mu_roll: the
+    angle of repose (both flanks) beside the experiments', and the last
+    frame of the one whose angle is nearest 15-20 degrees."""
+    ax, ax_bed = axes
+    mus = [r["mu_roll"] for r in repose]
+    for side, marker in (("left", "<"), ("right", ">")):
+        ax.plot(mus, [r["tips"][-1][side] for r in repose], marker, color="C0", ms=7,
+                label=f"{side} pile")
+    ax.plot(mus, [r["repose_angle_deg"] for r in repose], "o-", color="k",
+            label="angle of repose (mean of the flanks)")
+    if without is not None:
+        ax.axhline(without["repose_angle_deg"] if np.isfinite(without["repose_angle_deg"])
+                   else 0.0, color="grey", ls=":",
+                   label=f"without rolling resistance ({without['disks_left']} disks left)")
+    for (name, (lo, hi)), c in zip(EXPERIMENTS.items(), ("C2", "C3")):
+        ax.axhspan(lo - 0.5, hi + 0.5, color=c, alpha=0.2, label=f"{name}: "
+                   + (f"{lo:g}-{hi:g}" if hi > lo else f"{lo:g}") + " deg")
+    ax.set_xlabel("rolling resistance mu_roll (torque <= mu_roll R* Fn)")
+    ax.set_ylabel("angle of the residual piles [deg]")
+    ax.set_ylim(0, 60)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("(angle of repose) the polydisperse bed, drained with mu = "
+                 f"{rolling[0].model['mu']:g} and rolling resistance", fontsize=9)
+    k = int(np.argmin([abs(r["repose_angle_deg"] - 17.5) if np.isfinite(r["repose_angle_deg"])
+                       else np.inf for r in repose]))
+    run, res = rolling[k], repose[k]
+    D, L = run.model["D"], run.scene["L"]
+    play = run.traj.types[-1] == 1
+    ax_bed.scatter(*run.traj.pos[-1][play].T, s=6, color="C1")
+    final = res["profiles"][-1]
+    ax_bed.plot(final["x"], final["h"], "k", lw=1)
+    ax_bed.set_xlim(0, L)
+    ax_bed.set_ylim(-0.02, 0.5 * L)
+    ax_bed.set_aspect("equal")
+    ax_bed.set_title(f"mu_roll = {res['mu_roll']:g}: {res['disks_left']} disks left, "
+                     f"flanks {res['tips'][-1]['left']:.0f} / "
+                     f"{res['tips'][-1]['right']:.0f} deg", fontsize=9)
 
 
 if __name__ == "__main__":

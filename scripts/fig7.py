@@ -33,10 +33,14 @@ PAPER = {3000.0: {"A_over_D": [0.1, 0.2], "T_initial": 1.403, "T_final": 4.4795,
 # the paper's two regimes, with its e = 0.97, in a box tall enough for the
 # 11.5 D stroke, each from the paper's initial temperature (its beds start
 # hot; the stationary floor cannot set a bed at rest in motion)
+# omega = 3000 at both amplitudes the paper gives (text: 0.1 D, caption:
+# 0.2 D); collisions counted over the last 0.02 tau as the paper counts
+# them, contacts that begin (analysis.vibration.collision_events_rate)
 REGIMES = ({"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
+           {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
            {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1})
 FLOORS = ("stationary", "moving")
-BOX = {"e": 0.97, "H": 2}
+BOX = {"e": 0.97, "H": 2, "contacts_window": 0.02}
 
 
 def plan(settings: dict) -> list[Plan]:
@@ -92,9 +96,13 @@ def main(stem: str, rundirs: list[str]) -> None:
             ax_prof_T.plot(prof["temperature"], prof["y"], color=c, label=floor)
             ax_time.plot(s["t"], s["bed_height"], color=c, label=f"{floor}: bed height")
             ax_time.plot(s["t"], s["com_height"], color=c, ls=":", label=f"{floor}: centre of mass")
+            frames, frame_dt, n = vibration.read_contact_pairs(mine[floor][4])
+            events = vibration.collision_events_rate(frames, frame_dt, n)
             entry["floors"][floor] = {
                 "Gamma": s["Gamma"], "omega_tau_c": s["omega_tau_c"],
                 "collision_rate": s["collision_rate_mean"],
+                "collision_events_rate": events,
+                "omega_tau_c_events": scene["omega"] / events if events > 0 else float("inf"),
                 "expansion": s["expansion"], "com_expansion": s["com_expansion"],
                 "T_initial": s["T_initial"], "T_final": s["T_final"],
                 "e": model["e"], "g": model["g"], "D": D, "L": L, "H": H,
@@ -107,7 +115,8 @@ def main(stem: str, rundirs: list[str]) -> None:
         # the regime's headline numbers: the paper's (stationary) floor model
         headline = entry["floors"].get("stationary") or next(iter(entry["floors"].values()))
         entry.update({k: headline[k] for k in
-                      ("Gamma", "omega_tau_c", "expansion", "T_initial", "T_final")})
+                      ("Gamma", "omega_tau_c", "expansion", "T_initial", "T_final",
+                       "collision_events_rate")})
         s0 = headline
         ax_prof_n.set_xlabel("n / n_c")
         ax_prof_n.set_ylabel("height above the floor [L]")
@@ -117,11 +126,15 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax_time.set_xlabel("t [tau]")
         ax_time.set_ylabel("height above the floor [L]")
         ax_time.legend(fontsize=7, ncol=2)
-        ax_time.set_title(f"omega = {omega:g}, A = {A_D:g} D: Gamma = {s0['Gamma']:.3g}, "
-                          f"omega tau_c = {s0['omega_tau_c']:.2g}", fontsize=9)
+        paper = PAPER.get(omega) or {}
+        ax_time.set_title(f"omega = {omega:g}, A = {A_D:g} D: Gamma = {s0['Gamma']:.3g}; "
+                          f"collisions per disk per tau (stationary floor) "
+                          f"{s0['collision_events_rate']:.0f}"
+                          + (f", paper {paper['collision_rate']:g}" if paper else ""),
+                          fontsize=9)
         data["regimes"].append(entry)
-    fig.suptitle("Vibrated floor (paper fig 7): top row omega >> collision rate, "
-                 "bottom row omega << collision rate", fontsize=11)
+    fig.suptitle("Vibrated floor (paper fig 7): omega = 3000 >> the collision rate at the "
+                 "text's A = 0.1 D and the caption's 0.2 D; omega = 22 << it", fontsize=11)
     figio.save(fig, stem, data)
 
 

@@ -1,7 +1,9 @@
 """Write a figure target's PNG and JSON, both atomically.
 
 Every figure target T writes FIG/T.png and FIG/T.json: the numbers plotted,
-the parameters, and the engine(s) with their versions.
+the parameters, and the engine(s) with their versions; no timings or load
+averages (they would change the committed JSON on every rebuild: the
+benchmark, whose results they are, is the exception).
 """
 from __future__ import annotations
 
@@ -33,7 +35,8 @@ def save(fig, stem: str | Path, data: dict) -> None:
     stem.parent.mkdir(parents=True, exist_ok=True)
     tmp_json = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
     tmp_png = stem.with_name(f".{stem.name}.png.tmp{os.getpid()}")
-    tmp_json.write_text(json.dumps(_plain(data), indent=2) + "\n")
+    # sorted keys: a changed number changes its line, not the order of many
+    tmp_json.write_text(json.dumps(_plain(data), indent=2, sort_keys=True) + "\n")
     fig.savefig(tmp_png, format="png", dpi=120)
     os.replace(tmp_json, stem.with_suffix(".json"))
     os.replace(tmp_png, stem.with_suffix(".png"))

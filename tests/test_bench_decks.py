@@ -49,21 +49,25 @@ def test_unknown_lammps_pair_is_refused(run_scene):
 
 
 def test_chute_keeps_every_sphere(run_scene):
-    """A few steps on 1 rank: all 32,000 spheres remain, the flowing ones
-    accelerate down the chute at g sin(26 deg) (the bottom layer is frozen,
-    and the settle-in is not part of the measurement)."""
+    """The deck's own start (a few steps): all 32,000 spheres, the flowing
+    ones accelerated down the chute at g sin(26 deg) before their first
+    contacts with the rough bottom (its layer frozen); then the chute from
+    that state keeps them all, and the benchmark times its last run alone."""
     settle, steps = 5, 10
-    rundir = run_scene("chute", "lammps", steps=steps, settle_steps=settle)
-    result = trajectory.read_printed(rundir, "CHUTE RESULT")
+    start = run_scene("chute_start", "lammps", steps=steps, settle_steps=settle, v0=0.1)
+    result = trajectory.read_printed(start, "CHUTE RESULT")
     assert result["atoms"] == 32000
     assert result["flowing"] == 32000 - 40 * 20
-    assert [a for _, _, a in cost.loop_lines(rundir)] == [32000, 32000]
     t = (settle + steps) * 1e-4
-    assert result["vx_flow"] == pytest.approx(math.sin(math.radians(26)) * t,
-                                              rel=0.01)
-    chute = next(c for c in bench.configurations({}, {}) if c.scene == "chute")
-    row = bench.measure(chute, rundir)
+    assert result["vx_flow"] == pytest.approx(math.sin(math.radians(26)) * t, rel=0.01)
+    rundir = run_scene("chute", "lammps", steps=steps, settle_steps=settle,
+                       bed={"steps": steps, "settle_steps": settle, "v0": 0.1})
+    again = trajectory.read_printed(rundir, "CHUTE RESULT")
+    assert again["atoms"] == 32000 and again["flowing"] == result["flowing"]
+    assert [a for _, _, a in cost.loop_lines(rundir)] == [32000, 32000]
+    row = bench.measure(rundir)
     assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
+    assert row["neighbours_per_atom"] > 0
 
 
 def test_chute_refuses_liggghts(run_scene, raw_engine):

@@ -187,3 +187,29 @@ def test_notebook_runs_on_a_fluidized_bed(vibrated):
     s, traj, model, scene = vibrated("lammps", 1.6)
     out = run_notebook("vibration.py", VIBRATE_RUN=str(traj.path.parent))
     assert "disks in the averaged profile: 900.0 of 900" in out
+
+
+def test_contacts_that_begin_are_counted_once():
+    """Collisions counted as events: a pair seen in consecutive frames is one
+    contact; seen again after a gap it is a new one; the ids' order does not
+    matter."""
+    frames = [np.array([[1, 2]]), np.array([[2, 1], [3, 4]]), np.array([[3, 4]]),
+              np.empty((0, 2)), np.array([[1, 2], [4, 3]])]
+    assert vibration.contacts_begun(frames).tolist() == [1, 0, 0, 2]
+    # 3 contacts begun over 4 frame intervals of 0.5, between 4 disks: each
+    # involves two disks
+    assert vibration.collision_events_rate(frames, 0.5, 4) == pytest.approx(2 * 3 / (4 * 2.0))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_collision_events_on_both_engines(vibrated, engine):
+    """A fluidized bed (Gamma = 8, stirred): the contacts that begin, counted
+    in a window sampled every half contact, come at a rate of the same order
+    as z / tc (in a dilute gas a contact lasts tc), and both engines write
+    the pairs (LAMMPS property/local, LIGGGHTS pair/gran/local)."""
+    s, traj, model, scene = vibrated(engine, 3.0, omega=73.0, t_run=0.3, kT_start=0.5,
+                                     contacts_window=0.02)
+    frames, frame_dt, n = vibration.read_contact_pairs(traj.path.parent)
+    rate = vibration.collision_events_rate(frames, frame_dt, n)
+    assert frame_dt <= 0.5 * model["tc_dd"] * 1.05
+    assert 0.3 < rate / s["collision_rate_mean"] < 3.0, (rate, s["collision_rate_mean"])

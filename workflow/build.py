@@ -95,9 +95,11 @@ def run_target(text: str, settings: dict[str, str]) -> schema.Run:
 
 def snakemake_command(targets: list[str], args) -> list[str]:
     exe = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or "snakemake"
+    config = [f"runs={args.runs}", f"figures={args.figures}"]
+    if args.np:
+        config.append(f"np={args.np}")
     cmd = [exe, "--snakefile", str(SNAKEFILE), "--directory", str(REPO),
-           "--rerun-incomplete", "--config", f"runs={args.runs}", f"figures={args.figures}",
-           "--cores", str(args.cores)]
+           "--rerun-incomplete", "--config", *config, "--cores", str(args.cores)]
     if args.executor == "slurm":
         cmd += ["--executor", "slurm", "--profile", str(PROFILES / "slurm"),
                 "--jobs", str(args.jobs)]
@@ -169,6 +171,7 @@ def main(argv=None) -> int:
         if names:
             for fig, variant in figure_targets(names, settings, args.figures):
                 files.append(str(figures.stem(fig, variant, args.figures)) + ".png")
+        args.np = settings.get("np")
         cmd = snakemake_command(files, args)
     except (figures.SettingError, schema.ParameterError, BuildError) as err:
         print(f"make: {err}", file=sys.stderr)

@@ -33,12 +33,13 @@ from typing import Callable
 from workflow import schema
 
 REPO = Path(__file__).resolve().parent.parent
-TIERS = ("paper", "studies", "beverloo", "fidelity")
+TIERS = ("paper", "studies", "beverloo", "fidelity")   # and bench, apart
 FIGURE_MODULES = (
     "scripts.fig_contact", "scripts.fig_settle", "scripts.fig1", "scripts.fig3",
     "scripts.fig4", "scripts.fig5", "scripts.fig6", "scripts.fig7",
     "scripts.onset", "scripts.clogging", "scripts.speed_accuracy",
-    "scripts.stability_map", "scripts.beverloo",
+    "scripts.stability_map", "scripts.beverloo", "scripts.silo_depth", "scripts.paper_table",
+    "scripts.bench",
 )
 LIST_SEP = "+"
 
@@ -52,7 +53,7 @@ ALIASES = {
 }
 # make's own variables, which are no settings
 MAKE_VARIABLES = ("RUNS", "FIGURES", "EXECUTOR", "CORES", "STUDY", "PYTEST_ARGS",
-                  "DRY_RUN", "PYTEST_MARK")
+                  "DRY_RUN", "PYTEST_MARK", "TIER_ORDER", "RUN")
 
 
 # a plan's pins: every setting but NP leaves this run alone
@@ -298,10 +299,13 @@ def apply(plan: Plan, deck_settings: dict[str, str], used: set) -> schema.Run:
 def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     """'' for the default figure, else the canonical KEY~VALUE_... name of
     the settings that change it (settings that leave every run as it is are
-    left out)."""
+    left out, and NP: the number of ranks changes how the runs are made,
+    not what the figure shows, so NP=2 rebuilds the figure in its place)."""
     default_runs = runs(fig, {})
     kept = {}
     for name, text in sorted(settings.items()):
+        if name == "np":        # ranks change how a figure is made, not what it shows
+            continue
         alone = runs(fig, {name: text})
         if alone != default_runs or (name in fig.settings and
                                      resolve_settings(fig, {name: text})[name]

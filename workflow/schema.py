@@ -226,7 +226,11 @@ SCENES = {s.name: s for s in (
     Scene("collision", "collision.in"),
     Scene("silo", "silo.in"),
     Scene("fluid", "fluid_hopper.in", engines=("lammps",)),
-    Scene("chute", "chute.in", engines=("lammps",)),
+    # the chute benchmark from a flowing state, and the run that makes it
+    Scene("chute_start", "chute.in", engines=("lammps",)),
+    Scene("chute", "chute.in", upstream="chute_start", link="state",
+          inherit=("engine", "nx", "ny", "layers"), engines=("lammps",), output="state.data"),
+    Scene("bench_lj", "bench_lj.in", engines=("lammps",)),
     Scene("slide", "slide.in"),
     Scene("floor_kick", "floor_kick.in"),
     Scene("floor_probe", "floor_probe.in"),
