@@ -16,7 +16,7 @@ from . import surface
 from .settling import read_columns
 from .structure import close_packing_density
 
-RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts")
+RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts", "n_below")
 
 
 def read_record(path: str | Path) -> dict[str, np.ndarray]:
@@ -153,11 +153,13 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
     D, L, H = model["D"], scene["L"], scene["H"]
     t = (traj.steps - traj.steps[0]) * model["dt"]
     y_w = np.interp(t, record["t"], record["floor_y"])
-    h = np.array([bed_height(p, D, L, yw, H) for p, yw in zip(traj.pos, y_w)])
-    com = traj.pos[:, :, 1].mean(axis=1) - y_w
+    # the bed: the disks above the floor (a floor with a hole loses some)
+    bed = [p[:, 1] > yw - 0.5 * D for p, yw in zip(traj.pos, y_w)]
+    h = np.array([bed_height(p[k], D, L, yw, H) for p, k, yw in zip(traj.pos, bed, y_w)])
+    com = np.array([p[k, 1].mean() for p, k in zip(traj.pos, bed)]) - y_w
     edges = height_bins(H, D)
-    temp = np.array([bed_temperature(p[:, 1] - yw, v, edges, m)
-                     for p, v, yw in zip(traj.pos, traj.vel, y_w)])
+    temp = np.array([bed_temperature(p[k, 1] - yw, v[k], edges, m)
+                     for p, v, k, yw in zip(traj.pos, traj.vel, bed, y_w)])
     rate = collision_rate(record["contacts"], model["tc_dd"])
     late = t >= t_from
     late_rec = record["t"] >= t_from
@@ -173,7 +175,9 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
             "ke_late": float(record["ke"][late_rec].mean()),
             # no contact in any late frame: no measured rate, tau_c unbounded
             "omega_tau_c": float(scene["omega"] / rate_late) if rate_late > 0 else float("inf"),
-            "Gamma": scene["Gamma"]}
+            "Gamma": scene["Gamma"],
+            # disks that fell through the floor's hole, at the end
+            "disks_out": int(record["n_below"][-1]), "disks_in_bed": int(bed[-1].sum())}
 
 
 def load(rundir: str | Path, t_from_fraction: float = 0.5, m: float = 1.0):

@@ -41,11 +41,24 @@ REGIMES = ({"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
            {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1})
 FLOORS = ("stationary", "moving")
 BOX = {"e": 0.97, "H": 2, "contacts_window": 0.02}
+# the paper's omega = 3000 run "with hole size a = 5" (its text): on its
+# stationary floor, a 5 D hole in the floor (disks that fall through leave
+# the bed)
+HOLE = 5
+HOLED = "stationary, 5 D hole"
 
 
 def plan(settings: dict) -> list[Plan]:
     return [Plan("vibrate", {**BOX, **regime, "floor": floor})
-            for floor in FLOORS for regime in REGIMES]
+            for floor in FLOORS for regime in REGIMES] + \
+        [Plan("vibrate", {**BOX, **regime, "floor": "stationary", "a": HOLE})
+         for regime in REGIMES if regime["omega"] == 3000]
+
+
+def floor_of(run) -> str:
+    """The floor model, and whether it has the paper's hole."""
+    record = trajectory.read_run(run[4])
+    return HOLED if float(record["inputs"].get("a", 0) or 0) > 0 else run[3]["floor"]
 
 
 FIGURE = Figure("fig7", "paper", plan,
@@ -67,9 +80,20 @@ def main(stem: str, rundirs: list[str]) -> None:
                              gridspec_kw={"width_ratios": [1, 1, 1, 1, 1.4]})
     data = {"regimes": [], "engines": figio.engines([trajectory.read_run(r[4]) for r in runs])}
     for row, (omega, A_D) in zip(axes, regimes):
-        mine = {r[3]["floor"]: r for r in runs if (r[3]["omega"], r[3]["A_D"]) == (omega, A_D)}
+        mine = {floor_of(r): r for r in runs if (r[3]["omega"], r[3]["A_D"]) == (omega, A_D)}
         entry = {"omega": omega, "A_over_D": A_D, "paper": PAPER.get(omega), "floors": {}}
         ax_prof_n, ax_prof_T, ax_time = row[2], row[3], row[4]
+        if HOLED in mine:   # its numbers and its bed height; no snapshot
+            s, traj, model, scene, d = mine[HOLED]
+            frames, frame_dt, n = vibration.read_contact_pairs(d)
+            events = vibration.collision_events_rate(frames, frame_dt, n)
+            row[4].plot(s["t"], s["bed_height"], color="#2ca02c", label=f"{HOLED}: bed height")
+            entry["floors"][HOLED] = {
+                "Gamma": s["Gamma"], "collision_rate": s["collision_rate_mean"],
+                "collision_events_rate": events, "expansion": s["expansion"],
+                "com_expansion": s["com_expansion"], "T_initial": s["T_initial"],
+                "T_final": s["T_final"], "disks_out": s["disks_out"], "a_over_D": HOLE,
+                "t": s["t"], "bed_height": s["bed_height"], "temperature": s["temperature"]}
         for k, floor in enumerate(("stationary", "moving")):
             if floor not in mine:
                 row[k].set_visible(False)

@@ -15,8 +15,9 @@ exit velocity's is its standard error, the larger of the two):
              fraction out in the steady stage, the density above the 10 D
              hole when a third is out, alpha = m g D / T there
   fig 3      the flowing/resting boundary at 30% out (lattice bed, mu 0.5)
-  fig 7      omega = 3000 at A = 0.1 D and 0.2 D (text and caption), omega
-             = 22 at A = 11.5 D, on the paper's stationary floor: expansion,
+  fig 7      omega = 3000 at A = 0.1 D and 0.2 D (text and caption) over the
+             5 D hole the text mentions, omega = 22 at A = 11.5 D, on the
+             paper's stationary floor: expansion,
              kT after the paper's 30 000 and 150 000 collisions, and the
              collision rate counted as the paper counts collisions (contacts
              that begin, per disk per unit time; contacts_window)
@@ -60,8 +61,9 @@ PAPER = {
 }
 HOLES = (7, 10, 12)
 VIBRATED = {"e": 0.97, "H": 2, "floor": "stationary", "contacts_window": 0.02}
-REGIMES = {"3000_0.1": {"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
-           "3000_0.2": {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
+# omega = 3000 as the paper ran it, with the 5 D hole its text mentions
+REGIMES = {"3000_0.1": {"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
+           "3000_0.2": {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
            "22": {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1}}
 COLLISIONS = {"3000_0.1": 30000, "3000_0.2": 30000, "22": 150000}
 DRAIN = fig3.DRAIN

@@ -21,11 +21,16 @@ MEM=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 - 1024 ))
 mkdir -p "$WORK"/{spool/ctld,spool/d,munge,log}
 chmod 700 "$WORK/munge"
 PIDS=()
+# the job steps (srun inside a job) look for the configuration in
+# /etc/slurm: ours goes there for the test and is taken away after it
+SYSTEM_CONF=/etc/slurm/slurm.conf
+KEPT=""
 stop() {
     for pid in "${PIDS[@]}"; do kill "$pid" 2>/dev/null || true; done
     for pid in "${PIDS[@]}"; do
         for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     done
+    if [ -n "$KEPT" ]; then $SUDO mv "$KEPT" "$SYSTEM_CONF"; else $SUDO rm -f "$SYSTEM_CONF"; fi
 }
 trap stop EXIT
 
@@ -70,6 +75,9 @@ SlurmdPort=16818
 NodeName=$HOST CPUs=$CPUS RealMemory=$MEM State=UNKNOWN
 PartitionName=main Nodes=$HOST Default=YES MaxTime=INFINITE State=UP
 CONF
+$SUDO mkdir -p /etc/slurm
+if [ -e "$SYSTEM_CONF" ]; then KEPT="$WORK/slurm.conf.system"; $SUDO cp "$SYSTEM_CONF" "$KEPT"; fi
+$SUDO cp "$SLURM_CONF" "$SYSTEM_CONF"
 slurmctld -f "$SLURM_CONF"
 for _ in $(seq 50); do [ -s "$WORK/slurmctld.pid" ] && break; sleep 0.1; done
 PIDS+=("$(cat "$WORK/slurmctld.pid")")

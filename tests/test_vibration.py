@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analysis import trajectory, vibration
-from conftest import ENGINES, SEEDS, run_notebook
+from conftest import ENGINES, SEEDS, run_notebook, runner
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -213,3 +213,25 @@ def test_collision_events_on_both_engines(vibrated, engine):
     rate = vibration.collision_events_rate(frames, frame_dt, n)
     assert frame_dt <= 0.5 * model["tc_dd"] * 1.05
     assert 0.3 < rate / s["collision_rate_mean"] < 3.0, (rate, s["collision_rate_mean"])
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_floor_with_a_hole_loses_disks_into_the_catch_floor(shared_scene, engine):
+    """The paper's omega = 3000 run had a 5 D hole in its stationary floor:
+    disks fall through it, land on the catch floor 0.3 L below and leave the
+    bed; every disk stays in the box, and the bed's observables count only
+    the disks above the floor."""
+    rundir = shared_scene("vibrate", engine, a=5, floor="stationary", A_D=0.1, omega=3000,
+                          t_run=0.1, kT_start=1.4, H=2)
+    s, traj, model, scene = vibration.load(rundir)
+    y = traj.pos[-1][:, 1]
+    assert traj.n_atoms == 900
+    assert s["disks_out"] > 0 and s["disks_out"] + s["disks_in_bed"] == 900
+    assert int(np.sum(y < -0.5 * model["D"])) == s["disks_out"]
+    assert np.all(y > -0.3 * scene["L"] - 0.5 * model["D"] * 1.05)   # on the catch floor
+    assert np.all(np.abs(traj.pos[-1][y < 0, 0] - 0.5 * scene["L"]) < 0.5 * scene["L"])
+
+
+def test_only_the_stationary_floor_has_a_hole(run_scene):
+    with pytest.raises(runner.RunError, match="only the stationary floor has a hole"):
+        run_scene("vibrate", "lammps", a=5, floor="moving", t_run=0.01)

@@ -262,12 +262,15 @@ def runs(fig: Figure, settings: dict[str, str]) -> list[schema.Run]:
 
 
 def _inputs_of(fig: Figure, resolved: dict) -> set[str]:
+    """The deck inputs a setting may change in this figure's runs."""
     names = set()
     for plan in fig.plan(resolved):
+        if "*" in plan.pinned:
+            continue
         s = schema.scene(plan.scene)
-        names |= set(schema.specs(plan.scene)) - plan.pinned
+        names |= set(schema.specs(plan.scene)) - plan.pinned - {s.link, "record_failure"}
         if s.upstream:
-            names |= set(schema.specs(s.upstream)) - set(s.inherit) - {"np"}
+            names |= set(schema.specs(s.upstream)) - set(s.inherit) - {"np", "record_failure"}
     return names
 
 
