@@ -114,8 +114,11 @@ test-cluster: $(VENV_OK) $(LIGGGHTS_OK)
 docs: $(VENV_OK)
 	$(PY) -m scripts.docs
 
+# JupyterLab on the notebooks: jupytext's contents manager serves each .py
+# as a notebook (notebooks/jupytext.toml: saving writes the .py)
 lab: $(VENV_OK)
-	$(VENV)/bin/jupyter lab notebooks/
+	cd notebooks && ../$(VENV)/bin/jupyter lab --ip 127.0.0.1 \
+	  --ServerApp.contents_manager_class=jupytext.TextFileContentsManager
 
 clean-runs:
 	rm -rf $(RUNS)
