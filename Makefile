@@ -4,7 +4,7 @@
 #
 # Make is the front door; Snakemake (workflow/Snakefile) runs every engine
 # run and figure underneath. Settings given on the command line
-# (`make fig6 D=0.025 HOLES="8 15" ENGINE=liggghts`) or in a study file
+# (`make fig6 D=0.02 HOLES="8 15" ENGINE=liggghts`) or in a study file
 # (STUDY=path.yaml) are handed to workflow/build.py, which checks them all
 # before anything runs.
 
@@ -57,7 +57,7 @@ help:
 	@echo "  make lab         JupyterLab on the notebooks"
 	@echo "  make venv | liggghts | clean-runs"
 	@echo
-	@echo "Settings, for any figure or tier: any deck input by its name (D=0.025,"
+	@echo "Settings, for any figure or tier: any deck input by its name (D=0.02,"
 	@echo "overlap_tol=0.02, t_max=2, bed.seed=32452843) or ENGINE NP E G KT SIDE SEED"
 	@echo "MU MU_WALL PD A OMEGA FLOOR H T_RUN T_MAX OVERLAP_TOL SPC, and a figure's own"
 	@echo "(HOLES, SEEDS, ...); STUDY=file.yaml gives them from a file. Other than the"

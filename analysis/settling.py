@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from . import structure
-from .trajectory import Trajectory, DataError
+from .trajectory import DataError
 
 WALL_MARGIN = 2.0  # disks within this many D of a side wall are left out of
                    # the bottom density: the box is not a whole number of D
@@ -70,7 +70,3 @@ def bed_summary(pos: np.ndarray, radius: np.ndarray, D: float, L: float) -> dict
         "crystalline_fraction": float(np.mean(structure.crystalline(pos, D, psi6))),
     }
 
-
-def kinetic_energy_per_disk(traj: Trajectory, m: float) -> np.ndarray:
-    """(F,) kinetic energy per disk of every frame [kT when m = kT = 1]."""
-    return 0.5 * m * (traj.vel**2).sum(axis=2).mean(axis=1)

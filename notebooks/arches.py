@@ -32,13 +32,9 @@ from analysis import arches, hopper
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 
 
-def figure_run(name, k):
-    """Run k of a figure, at the defaults (the figure's plan names it)."""
-    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
-
 
 rundir = Path(os.environ.get(
-    "ARCH_RUN", figure_run("fig4", 0)))
+    "ARCH_RUN", figures.default_run("fig4", 0).path(REPO / "runs")))
 run = hopper.load(rundir)
 D = run.model["D"]
 lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]

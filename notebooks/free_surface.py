@@ -36,13 +36,9 @@ from analysis import hopper, structure, surface
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 
 
-def figure_run(name, k):
-    """Run k of a figure, at the defaults (the figure's plan names it)."""
-    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
-
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", figure_run("fig3", 0)))
+    "HOPPER_RUN", figures.default_run("fig3", 0).path(REPO / "runs")))
 run = hopper.load(rundir)
 D, L, g = run.model["D"], run.scene["L"], run.model["g"]
 print(f"hole {run.a:g} D, mu = {run.model['mu']:g}, {len(run.exits)} of "

@@ -37,13 +37,9 @@ from analysis import hopper, structure
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 
 
-def figure_run(name, k):
-    """Run k of a figure, at the defaults (the figure's plan names it)."""
-    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
-
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", figure_run("fig5", 0)))
+    "HOPPER_RUN", figures.default_run("fig5", 0).path(REPO / "runs")))
 
 # %% [markdown]
 # ## Loading checks conservation

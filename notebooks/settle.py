@@ -36,15 +36,11 @@ from analysis import contact, settling, structure, trajectory
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 
 
-def figure_run(name, k):
-    """Run k of a figure, at the defaults (the figure's plan names it)."""
-    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
-
 
 settled_dir = Path(os.environ.get(
-    "SETTLED_RUN", figure_run("settle", 0)))
+    "SETTLED_RUN", figures.default_run("settle", 0).path(REPO / "runs")))
 elastic_dir = Path(os.environ.get(
-    "ELASTIC_RUN", figure_run("settle", 1)))
+    "ELASTIC_RUN", figures.default_run("settle", 1).path(REPO / "runs")))
 
 # %% [markdown]
 # ## The run and its contact model

@@ -32,12 +32,8 @@ from analysis import vibration
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 
 
-def figure_run(name, k):
-    """Run k of a figure, at the defaults (the figure's plan names it)."""
-    return figures.runs(figures.figure(name), {})[k].path(REPO / "runs")
 
-
-rundir = Path(os.environ.get("VIBRATE_RUN", figure_run("fig7", 0)))
+rundir = Path(os.environ.get("VIBRATE_RUN", figures.default_run("fig7", 0).path(REPO / "runs")))
 s, traj, model, scene = vibration.load(rundir)
 D, L, H = model["D"], scene["L"], scene["H"]
 print(f"{scene['floor']} floor: A = {scene['A_D']:g} D, omega = {scene['omega']:g}, "

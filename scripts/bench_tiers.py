@@ -6,11 +6,15 @@ after another from an empty runs directory, as a fresh clone makes them.
 
 Each tier is `python -m workflow.build TIER` on every core; a tier reuses
 what an earlier one made (the studies read the paper's settled bed), as
-they do on a fresh clone built in this order. Refuses a RUNS that is not
-empty (the times would be those of a partial build). Writes
+they do on a fresh clone built in this order. Refuses a RUNS that already
+holds any of the tiers' own runs (the times would be those of a partial
+build). Writes
 FIGURES/bench_tiers.json: per tier its wall seconds, the runs it made and
-their engine CPU seconds, and the machine's cores; the README's tier times
-are read from it.
+their engine CPU seconds, where the time went (`profile`), and the
+machine's cores; the README's tier times are read from it. A tier timed
+again replaces its own row; the other tiers' rows are kept (timed alone, a
+later tier would also make the runs an earlier one makes, so time tiers
+in the order above).
 """
 from __future__ import annotations
 
@@ -22,11 +26,70 @@ import time
 from pathlib import Path
 
 from analysis import cost
+from workflow import build, figures
 from scripts import figio
 
 
 def runs_made(root: Path) -> set[Path]:
     return {p.parent for p in root.glob("*/*/done.json")}
+
+
+def job_seconds(tsv: Path) -> float | None:
+    """The wall seconds Snakemake's benchmark of a job recorded."""
+    try:
+        lines = tsv.read_text().splitlines()
+        return float(lines[1].split("\t")[0])
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def profile(root: Path, runs: list[Path], figure_names: list[str]) -> dict:
+    """Where a tier's time went: per run the engine's loop (its Loop time
+    lines), the engine's start-up and shut-down (its wall time less the
+    loop), the runner and Python around it (the job's time less the
+    engine's); per figure its script; the sums, and the ten longest runs."""
+    import json
+    rows = []
+    for d in runs:
+        record = json.loads((d / "done.json").read_text())
+        try:
+            loop = sum(s for s, _, _ in cost.loop_lines(d))
+        except Exception:
+            loop = 0.0
+        job = job_seconds(root / ".timing" / d.parent.name / f"{d.name}.tsv")
+        rows.append({"run": f"{d.parent.name}/{d.name}", "job_seconds": job,
+                     "engine_seconds": record["wall_seconds"], "loop_seconds": loop,
+                     "startup_seconds": record["wall_seconds"] - loop,
+                     "runner_seconds": (job - record["wall_seconds"]) if job else None})
+    figs = {name: job_seconds(root / ".timing" / f"figure_{name}.tsv") for name in figure_names}
+    total = lambda key: round(sum(r[key] or 0.0 for r in rows), 1)  # noqa: E731
+    return {"loop_seconds": total("loop_seconds"), "startup_seconds": total("startup_seconds"),
+            "runner_seconds": total("runner_seconds"),
+            "figure_seconds": {k: v for k, v in figs.items() if v is not None},
+            "longest_runs": sorted(rows, key=lambda r: -(r["job_seconds"] or 0))[:10]}
+
+
+def tier_runs(tier: str) -> list:
+    """The runs a tier's figures read (not those they start from: a tier
+    reuses the beds an earlier tier made)."""
+    return [run for fig, _ in build.figure_targets([tier], {}, "figures")
+            for run in figures.runs(fig, {})]
+
+
+def save(stem: Path, rows: list[dict]) -> None:
+    """Write the tiers timed so far into STEM.json atomically, keeping the
+    rows of tiers not timed in this run."""
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    target = stem.with_suffix(".json")
+    order = [t for t in build.TIER_TARGETS if t != "all"]
+    timed = {r["tier"] for r in rows}
+    if target.exists():
+        rows = [r for r in json.loads(target.read_text())["tiers"] if r["tier"] not in timed] + rows
+    rows = sorted(rows, key=lambda r: order.index(r["tier"]) if r["tier"] in order else len(order))
+    tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
+    tmp.write_text(json.dumps(figio._plain({"cores": os.cpu_count(), "tiers": rows}),
+                              indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, target)
 
 
 def main(argv=None) -> int:
@@ -36,8 +99,11 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 2
     stem, root, tiers = Path(argv[0]), Path(argv[1]), argv[2:]
-    if root.exists() and any(root.glob("*/*/done.json")):
-        print(f"bench_tiers: {root} already holds runs; give an empty RUNS", file=sys.stderr)
+    made = [r for tier in tiers for r in tier_runs(tier) if (r.path(root) / "done.json").exists()]
+    if made:
+        print(f"bench_tiers: {root} already holds {len(made)} of the runs of "
+              f"{' '.join(tiers)} (e.g. {made[0].path(root)}): the times would be those of "
+              "a partial build; give a RUNS without them", file=sys.stderr)
         return 2
     rows = []
     for tier in tiers:
@@ -48,18 +114,16 @@ def main(argv=None) -> int:
         wall = time.time() - start
         new = sorted(runs_made(root) - before)
         totals = cost.totals(new)
+        names = [f.name for f, _ in build.figure_targets([tier], {}, "figures")]
         rows.append({"tier": tier, "wall_seconds": round(wall, 1), "exit_status": done.returncode,
-                     "runs_made": len(new), "engine_cpu_seconds": round(totals["engine_cpu_seconds"], 1)})
+                     "runs_made": len(new), "engine_cpu_seconds": round(totals["engine_cpu_seconds"], 1),
+                     "profile": profile(root, new, names)})
         print(f"bench_tiers: {tier}: {wall:.0f} s wall, {len(new)} runs, "
               f"{totals['engine_cpu_seconds']:.0f} engine CPU s (exit {done.returncode})",
               flush=True)
+        save(stem, rows)             # a tier's time is kept even if a later tier is cut off
         if done.returncode != 0:
             break
-    stem.parent.mkdir(parents=True, exist_ok=True)
-    tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
-    tmp.write_text(json.dumps(figio._plain({"cores": os.cpu_count(), "tiers": rows}),
-                              indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, stem.with_suffix(".json"))
     return 0 if all(r["exit_status"] == 0 for r in rows) else 1
 
 

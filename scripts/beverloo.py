@@ -19,10 +19,7 @@ Writes FIGURES/beverloo.png and .json (scripts/figio.save).
 """
 from __future__ import annotations
 
-import argparse
-import sys
 from collections import defaultdict
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -112,6 +109,7 @@ def summarise(runs: list[beverloo.SiloRun], scale: float) -> dict:
     v0e = np.array([row["v0_err"] for row in rows])
     return {
         "a_over_D": runs[0].a, "N": [r.N for r in runs], "n_runs": len(runs),
+        "width_over_D": float(runs[0].scene["width"]),
         "seeds": [int(r.scene["seed"]) for r in runs],
         "W": pooled["W"], "W_err": pooled["W_err"],
         "W_err_over_runs": pooled["W_err_over_runs"], "W_runs": pooled["W_runs"],
@@ -233,8 +231,13 @@ def main(stem: str, rundirs: list[str], skip_scale: float = SKIP_SCALE) -> None:
                        f"{vscale['beta_err']:.3f} (sqrt(g A): 1/2)", fontsize=9)
     ax_s.set_xlabel("a / D")
     ax_s.set_ylabel("v0 / sqrt(g A)")
-    fig.suptitle(f"2D Beverloo law: constant-head silo, width {first.scene['width']:g} D, "
-                 f"N = {first.N} disks, e = {first.model['e']:g}, mu = {first.model['mu']:g}, "
+    widths = sorted({h["width_over_D"] for h in holes})
+    width = (f"width {widths[0]:g} D" if len(widths) == 1 else
+             "width " + ", ".join(f"{h['width_over_D']:g}" for h in holes) + " D (by hole)")
+    counts = sorted({n for h in holes for n in h["N"]})
+    fig.suptitle(f"2D Beverloo law: constant-head silo, {width}, "
+                 f"N = {'-'.join(str(n) for n in counts[::max(1, len(counts) - 1)])} disks, "
+                 f"e = {first.model['e']:g}, mu = {first.model['mu']:g}, "
                  f"{first.record['engine']}", fontsize=11)
 
     print(f"{'a/D':>5s} {'W':>9s} {'err':>7s} {'runs':>4s} {'exits':>6s} "
@@ -248,10 +251,6 @@ def main(stem: str, rundirs: list[str], skip_scale: float = SKIP_SCALE) -> None:
                   f"+- {fit['k_err']:.3f}, exponent = {fit['exponent']:.3f} +- "
                   f"{fit['exponent_err']:.3f}, chi2/dof = {fit['chi2_dof']:.2f}")
 
-    def public(fit):
-        return None if fit is None else {k: v for k, v in fit.items() if k != "cov"} | \
-            {"cov": fit["cov"]}
-
     records = [r.record for runs in by_hole.values() for r in runs]
     best = free or fixed or {}
     figio.save(fig, stem, {
@@ -261,12 +260,14 @@ def main(stem: str, rundirs: list[str], skip_scale: float = SKIP_SCALE) -> None:
         "C": best.get("C"), "C_err": best.get("C_err"),
         "k": best.get("k"), "k_err": best.get("k_err"),
         "exponent": best.get("exponent"), "exponent_err": best.get("exponent_err"),
-        "fit_free_exponent": public(free), "fit_exponent_3_2": public(fixed),
+        "fit_free_exponent": free, "fit_exponent_3_2": fixed,
         "linearised": lin, "velocity_scaling": vscale,
         "n_b": n_b, "holes": holes, "skip_scale": skip_scale, "n_blocks": N_BLOCKS,
         "engine": figio.engines(records),
         "engine_version": sorted(set(figio.engines(records).values())),
-        "parameters": {"model": first.model, "scene": first.scene},
+        # each hole's own contact model (vmax, hence kn and dt, follows the hole)
+        "parameters": {"models": {f"{h:g}": by_hole[h][0].model for h in sorted(by_hole)},
+                       "scene": first.scene},
         "units": "lengths in L (D = model.D L), times in T = L sqrt(m/kT); W in disks "
                  "per T, W_mass in M per T; a in D; the law W = C n_b sqrt(g) "
                  "D^1.5 (a - k)^exponent, n_b the bulk number density [1/L^2]",

@@ -12,9 +12,7 @@ drawn with the member's seed, settled without friction) of SIDE^2 disks
 """
 from __future__ import annotations
 
-import sys
 from collections import defaultdict
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -14,7 +14,7 @@ the one on disk (tests/test_docs.py runs this), naming it.
 The notebooks (notebooks/*.py, jupytext percent format) are executed on
 the runs of the default build and rendered to docs/notebooks/NAME.html
 (nbconvert), so that a reader sees their plots without running anything;
-a notebook whose runs are missing is named and left as it was.
+a notebook that fails (its runs missing) is named and left as it was.
 """
 from __future__ import annotations
 
@@ -33,10 +33,6 @@ REPO = Path(__file__).resolve().parent.parent
 TEMPLATES = REPO / "docs" / "templates"
 NOTEBOOKS = REPO / "notebooks"
 FIGURES = REPO / "figures"
-# the run each notebook reads by default (its figure and the run's index)
-NOTEBOOK_RUNS = {"settle.py": ("settle", 0), "hopper.py": ("fig5", 0),
-                 "arches.py": ("fig4", 0), "free_surface.py": ("fig3", 0),
-                 "vibration.py": ("fig7", 0)}
 
 
 def load_figures() -> dict:
@@ -62,6 +58,14 @@ def percent(x, digits: int = 2) -> str:
     return "–" if x is None else f"{100 * x:.{digits}g}%"
 
 
+def signed_percent(x, digits: int = 2) -> str:
+    """A relative difference with its sign: +7.8%, −1.2%."""
+    if x is None:
+        return "–"
+    text = f"{100 * abs(x):.{digits}g}%"
+    return ("+" if x >= 0 else "−") + text
+
+
 def deck(scene: str, name: str) -> str:
     """A deck input's default, as the deck states it."""
     return schema.specs(scene)[name].default
@@ -82,7 +86,7 @@ REFUSAL_PROBES = (
     ("make fig1 HOLES=8", ("build", ["fig1"], "HOLES=8")),
     ("make fig6 ENGINE=gromacs", ("build", ["fig6"], "ENGINE=gromacs")),
     ("make fig6 ENGINE=liggghts bed.seed=12", ("build", ["fig6"], "ENGINE=liggghts bed.seed=12")),
-    ("make run RUN=hopper/a~7_D~0.025", ("run", "hopper/a~7_D~0.025")),
+    ("make run RUN=hopper/a~7_D~0.02", ("run", "hopper/a~7_D~0.02")),
     ("make run RUN=settle/e~0.95", ("run", "settle/e~0.95")),
     ("run.py decks/settle.in R -v restitution 0.5", ("deck", "settle.in", {"restitution": "0.5"})),
     ("run.py decks/settle.in R -v engine liggghts", ("deck", "settle.in", {"engine": "liggghts"})),
@@ -128,7 +132,7 @@ def environment() -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                              trim_blocks=True, lstrip_blocks=True)
-    env.filters.update(n=number, pct=percent)
+    env.filters.update(n=number, pct=percent, spct=signed_percent)
     env.globals.update(fig=load_figures(), deck=deck, figures=figures, schema=schema,
                        math=math, refusals=refusals, deck_guards=deck_guards)
     return env
@@ -145,32 +149,31 @@ def rendered() -> dict[Path, str]:
 
 
 def render_notebooks() -> list[str]:
-    """Execute and render each notebook to docs/notebooks/NAME.html;
-    return the names of those whose runs are missing."""
+    """Execute and render each notebook to docs/notebooks/NAME.html; return
+    the ones that failed (their default runs missing, say), each with the
+    last line of its error."""
     import jupytext
-    import nbformat
     from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError
     from nbconvert import HTMLExporter
 
-    missing = []
+    failed = []
     out_dir = REPO / "docs" / "notebooks"
     out_dir.mkdir(parents=True, exist_ok=True)
     for path in sorted(NOTEBOOKS.glob("*.py")):
-        fig_name, k = NOTEBOOK_RUNS[path.name]
-        run = figures.runs(figures.figure(fig_name), {})[k]
-        if not (run.path(REPO / "runs") / "done.json").exists():
-            missing.append(f"{path.name} (needs {run}: make {fig_name})")
-            continue
         nb = jupytext.read(path)
-        NotebookClient(nb, timeout=600, kernel_name="python3",
-                       resources={"metadata": {"path": str(REPO)}}).execute()
+        try:
+            NotebookClient(nb, timeout=600, kernel_name="python3",
+                           resources={"metadata": {"path": str(REPO)}}).execute()
+        except CellExecutionError as err:
+            failed.append(f"{path.name}: {str(err).strip().splitlines()[-1]}")
+            continue
         body, _ = HTMLExporter().from_notebook_node(nb)
         target = out_dir / path.with_suffix(".html").name
         tmp = target.with_name(f".{target.name}.tmp")
         tmp.write_text(body)
         tmp.replace(target)
-        nbformat.validate(nb)
-    return missing
+    return failed
 
 
 def main(argv=None) -> int:
@@ -201,8 +204,8 @@ def main(argv=None) -> int:
         print(f"docs: {len(pages)} pages agree with figures/*.json")
         return 0
     if not args.no_notebooks:
-        for name in render_notebooks():
-            print(f"docs: notebook not rendered, its runs are missing: {name}")
+        for line in render_notebooks():
+            print(f"docs: notebook not rendered (make figures makes its runs): {line}")
     return 0
 
 

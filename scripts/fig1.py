@@ -12,8 +12,6 @@ fitted exponent of each.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -15,8 +15,6 @@ of the hole is reported with it.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -33,6 +31,8 @@ DISPERSITY = 0.15           # the disordered bed's diameters: D (1 -+ 0.15)
 # (Jaeger, Liu and Nagel 1989, its ref. [3]: 15-20 degrees) and its own
 # experiment at Lehigh (about 40 degrees)
 EXPERIMENTS = {"reported (ref. [3])": (15.0, 20.0), "Lehigh experiment": (40.0, 40.0)}
+# the paper's boundary between the flowing and the resting grains (fig 5)
+PAPER_BOUNDARY_DEG = 60.0
 
 
 def plan(settings: dict) -> list[Plan]:
@@ -103,7 +103,7 @@ def main(stem: str, rundirs: list[str]) -> None:
     names = ["lattice bed", "bed settled with friction",
              "polydisperse bed"][: len(runs)]
     results = [extract(r) for r in runs]
-    repose = [dict(extract(r), mu_roll=r.model["mu_roll"]) for r in rolling]
+    repose = [dict(extract(r), mu_roll=r.model["mu_roll"], jammed=jammed(r)) for r in rolling]
     fig, axes = plt.subplots(len(runs) + bool(rolling), 2,
                              figsize=(13, 4.6 * (len(runs) + bool(rolling))),
                              layout="constrained", squeeze=False)
@@ -125,9 +125,10 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax_p.set_aspect("equal")
         ax_p.set_xlabel("x / L")
         ax_p.set_ylabel("free surface h / L")
+        angle = (f"final angle of repose {res['repose_angle_deg']:.0f} deg"
+                 if np.isfinite(res["repose_angle_deg"]) else "no pile left to have an angle")
         ax_p.set_title(f"{name} ({100 * res['crystalline_fraction']:.0f}% crystalline): "
-                       f"surface profiles; final angle of repose "
-                       f"{res['repose_angle_deg']:.0f} deg, {res['disks_left']} disks left",
+                       f"surface profiles;\n{angle}, {res['disks_left']} disks left",
                        fontsize=9)
         ax_p.legend(fontsize=6, loc="upper right")
         k = int(np.argmax(run.t >= res["active"]["t"]))
@@ -167,12 +168,19 @@ def main(stem: str, rundirs: list[str]) -> None:
         "engine_version": runs[0].record["engine_version"],
         "parameters": runs[0].model, "a_over_D": runs[0].a,
         "active_speed_over_sqrt_gD": ACTIVE_SPEED,
-        "rolling_resistance": [{"mu_roll": r["mu_roll"],
-                                "repose_angle_deg": r["repose_angle_deg"],
+        "rolling_resistance": [{"mu_roll": r["mu_roll"], "jammed": r["jammed"],
+                                "repose_angle_deg": None if r["jammed"] else r["repose_angle_deg"],
                                 "flanks_deg": [r["tips"][-1]["left"], r["tips"][-1]["right"]],
                                 "disks_left": r["disks_left"]} for r in repose],
         "experiments_repose_deg": EXPERIMENTS,
+        "paper_boundary_deg": PAPER_BOUNDARY_DEG, "dispersity": DISPERSITY,
     })
+
+
+def jammed(run: hopper.HopperRun) -> bool:
+    """The hole jammed behind an arch while most of the bed was still in it
+    (the residual piles then have no angle of repose to read)."""
+    return int(run.result["ended"]) == 2 and run.result["n_in"] > 0.5 * run.traj.n_atoms
 
 
 def plot_repose(axes, rolling, repose, without) -> None:
@@ -180,12 +188,19 @@ def plot_repose(axes, rolling, repose, without) -> None:
     angle of repose (both flanks) beside the experiments', and the last
     frame of the one whose angle is nearest 15-20 degrees."""
     ax, ax_bed = axes
-    mus = [r["mu_roll"] for r in repose]
+    piles = [r for r in repose if not r["jammed"]]
+    mus = [r["mu_roll"] for r in piles]
     for side, marker in (("left", "<"), ("right", ">")):
-        ax.plot(mus, [r["tips"][-1][side] for r in repose], marker, color="C0", ms=7,
+        ax.plot(mus, [r["tips"][-1][side] for r in piles], marker, color="C0", ms=7,
                 label=f"{side} pile")
-    ax.plot(mus, [r["repose_angle_deg"] for r in repose], "o-", color="k",
+    ax.plot(mus, [r["repose_angle_deg"] for r in piles], "o-", color="k",
             label="angle of repose (mean of the flanks)")
+    for r in repose:
+        if r["jammed"]:
+            ax.plot([r["mu_roll"]], [57], "x", color="C3", ms=9)
+            ax.annotate(f"jammed: an arch after {r['N'] - r['disks_left']} out",
+                        (r["mu_roll"], 57), textcoords="offset points", xytext=(-60, -14),
+                        fontsize=7, color="C3")
     if without is not None:
         ax.axhline(without["repose_angle_deg"] if np.isfinite(without["repose_angle_deg"])
                    else 0.0, color="grey", ls=":",
@@ -199,10 +214,13 @@ def plot_repose(axes, rolling, repose, without) -> None:
     ax.legend(fontsize=7, loc="upper left")
     ax.set_title("(angle of repose) the polydisperse bed, drained with mu = "
                  f"{rolling[0].model['mu']:g} and rolling resistance", fontsize=9)
-    k = int(np.argmin([abs(r["repose_angle_deg"] - 17.5) if np.isfinite(r["repose_angle_deg"])
+    # the pile shown is the one nearest the reported range's middle
+    reported = np.mean(EXPERIMENTS["reported (ref. [3])"])
+    k = int(np.argmin([abs(r["repose_angle_deg"] - reported)
+                       if np.isfinite(r["repose_angle_deg"]) and not r["jammed"]
                        else np.inf for r in repose]))
     run, res = rolling[k], repose[k]
-    D, L = run.model["D"], run.scene["L"]
+    L = run.scene["L"]
     play = run.traj.types[-1] == 1
     ax_bed.scatter(*run.traj.pos[-1][play].T, s=6, color="C1")
     final = res["profiles"][-1]

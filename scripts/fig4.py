@@ -8,8 +8,6 @@ arch that analysis.arches finds in the contact network highlighted.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -12,7 +12,6 @@ animation of the same frames.
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt

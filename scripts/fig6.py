@@ -12,8 +12,6 @@ with tau = L sqrt(m/kT) = 1 and g = 40, the only g the paper states.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -48,7 +46,6 @@ def main(stem: str, rundirs: list[str]) -> None:
 
     for k, (run, row) in enumerate(zip(runs, rows)):
         ex, colour = run.exits, f"C{k}"
-        g, D = run.model["g"], run.model["D"]
         ax = ax_v[k]
         ax.plot(ex.t, ex.speed, ".", ms=2, color=colour, alpha=0.5)
         ax.plot(ex.t, hopper.running_mean(ex.speed, WINDOW), color="k", lw=1,

@@ -11,8 +11,6 @@ run), and the bed height against time.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -40,7 +38,10 @@ REGIMES = ({"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
            {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
            {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1})
 FLOORS = ("stationary", "moving")
-BOX = {"e": 0.97, "H": 2, "contacts_window": 0.02}
+# the paper's box is its unit square, L = H = 1 (its stationary floor does
+# not move); the moving floor's box is 2 L tall, room for its 11.5 D stroke
+BOX = {"e": 0.97, "contacts_window": 0.02}
+HEIGHT = {"stationary": 1, "moving": 2}
 # the paper's omega = 3000 run "with hole size a = 5" (its text): on its
 # stationary floor, a 5 D hole in the floor (disks that fall through leave
 # the bed)
@@ -49,9 +50,10 @@ HOLED = "stationary, 5 D hole"
 
 
 def plan(settings: dict) -> list[Plan]:
-    return [Plan("vibrate", {**BOX, **regime, "floor": floor})
+    return [Plan("vibrate", {**BOX, **regime, "floor": floor, "H": HEIGHT[floor]})
             for floor in FLOORS for regime in REGIMES] + \
-        [Plan("vibrate", {**BOX, **regime, "floor": "stationary", "a": HOLE})
+        [Plan("vibrate", {**BOX, **regime, "floor": "stationary", "H": HEIGHT["stationary"],
+                          "a": HOLE})
          for regime in REGIMES if regime["omega"] == 3000]
 
 
@@ -151,10 +153,10 @@ def main(stem: str, rundirs: list[str]) -> None:
         ax_time.set_ylabel("height above the floor [L]")
         ax_time.legend(fontsize=7, ncol=2)
         paper = PAPER.get(omega) or {}
-        ax_time.set_title(f"omega = {omega:g}, A = {A_D:g} D: Gamma = {s0['Gamma']:.3g}; "
-                          f"collisions per disk per tau (stationary floor) "
+        ax_time.set_title(f"omega = {omega:g}, A = {A_D:g} D: Gamma = {s0['Gamma']:.3g}\n"
+                          f"collisions per disk per tau, stationary floor: "
                           f"{s0['collision_events_rate']:.0f}"
-                          + (f", paper {paper['collision_rate']:g}" if paper else ""),
+                          + (f" (paper {paper['collision_rate']:g})" if paper else ""),
                           fontsize=9)
         data["regimes"].append(entry)
     fig.suptitle("Vibrated floor (paper fig 7): omega = 3000 >> the collision rate at the "

@@ -12,7 +12,6 @@ and the default; (b) e against impact speed at the default dt;
 """
 from __future__ import annotations
 
-import sys
 from collections import defaultdict
 from pathlib import Path
 

@@ -9,7 +9,6 @@ and order per layer; kinetic energy against time.
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt

@@ -16,8 +16,6 @@ against the floor's top speed A omega.
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -10,7 +10,8 @@ at D = 0.02, 0.025 and 0.03 (setting DIAMETERS) with nothing else changed,
 SEEDS lattice seeds each (their spread is the error of a run; the steady
 exit velocity's is its standard error, the larger of the two):
 
-  settling   ordered layers, bottom density / n_c, top of the bed / L
+  settling   ordered layers, bottom density / n_c, top of the bed / L (the
+             paper's settled bed, and the bed its fig 5 opens the hole under)
   fig 6      steady exit velocity at 7, 10 and 12 D, v / sqrt(g a), the
              fraction out in the steady stage, the density above the 10 D
              hole when a third is out, alpha = m g D / T there
@@ -22,8 +23,10 @@ exit velocity's is its standard error, the larger of the two):
              collision rate counted as the paper counts collisions (contacts
              that begin, per disk per unit time; contacts_window)
 
-For each number: the paper's value, ours at each D with its error, and
-the D whose value lies nearest in units of the error (`best_D`). Figure:
+For each number: the paper's value, ours at each D with its error, the D
+whose value lies nearest (`best_D`) and whether it agrees there within two
+errors (`consistent_at_best_D`); per scene (GROUPS), the D where its
+numbers lie nearest on average. Figure:
 ours / the paper's against D, one line per number.
 """
 from __future__ import annotations
@@ -43,6 +46,8 @@ PAPER = {
     "ordered_layers": (27, "clear ordering through about 27 layers (settling)"),
     "bottom_density_over_nc": (0.97, "density near the bottom within a few percent of n_c"),
     "top_height_over_L": (0.85, "the top most particles lie about 85% of the way up"),
+    "top_height_at_opening_over_L": (0.5, "fig 5: the hole is opened once the disks occupy "
+                                          "approximately the half of the box"),
     "v_exit_7": (3.2, "mean exit velocity, 7 D hole (fig 6)"),
     "v_exit_10": (3.6, "mean exit velocity, 10 D hole (fig 6)"),
     "v_exit_12": (4.0, "mean exit velocity, 12 D hole (fig 6)"),
@@ -59,8 +64,19 @@ PAPER = {
     "T_150000_22": (7.327, "omega = 22, A = 11.5 D: T 3.10 -> 7.327 after 150 000 collisions"),
     "rate_22": (279.0, "omega = 22: 1/tau = 279"),
 }
+# the paper's numbers by the figure (scene) they describe: a scene's D is
+# judged on its own numbers
+GROUPS = {
+    "settling": ("ordered_layers", "bottom_density_over_nc", "top_height_over_L"),
+    "discharge": ("top_height_at_opening_over_L", "v_exit_7", "v_exit_10", "v_exit_12",
+                  "steady_fraction_10", "density_third_out_10", "alpha_above_hole_10"),
+    "free surface": ("boundary_angle_deg",),
+    "vibrated floor": ("expansion_3000_0.1", "T_30000_3000_0.1", "T_30000_3000_0.2",
+                       "rate_3000_0.1", "rate_3000_0.2", "T_150000_22", "rate_22"),
+}
 HOLES = (7, 10, 12)
-VIBRATED = {"e": 0.97, "H": 2, "floor": "stationary", "contacts_window": 0.02}
+# the paper's stationary floor in its unit box (H = L = 1)
+VIBRATED = {"e": 0.97, "H": 1, "floor": "stationary", "contacts_window": 0.02}
 # omega = 3000 as the paper ran it, with the 5 D hole its text mentions
 REGIMES = {"3000_0.1": {"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
            "3000_0.2": {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
@@ -96,9 +112,11 @@ def settle_numbers(d: Path) -> dict:
     scene = trajectory.read_printed(d, "SETTLE PARAMETERS")
     D = float(inputs(d)["values"]["D"])
     bed = settling.bed_summary(traj.pos[-1], traj.radius[-1], D, scene["L"])
+    # the hopper's runs start from this bed: its top is where fig 5 opens the hole
     return {"ordered_layers": float(bed["ordered_layers"]),
             "bottom_density_over_nc": bed["bottom_density_over_nc"],
-            "top_height_over_L": bed["top_height_over_L"]}
+            "top_height_over_L": bed["top_height_over_L"],
+            "top_height_at_opening_over_L": bed["top_height_over_L"]}
 
 
 def hopper_numbers(d: Path) -> dict:
@@ -173,6 +191,25 @@ def collect(rundirs: list[str]) -> dict:
     return out
 
 
+def group_fits(rows: list[dict], diameters: list[float]) -> dict:
+    """Per scene (GROUPS): the mean |ours / paper - 1| of its numbers at
+    each D, the D where it is least, and the numbers whose own nearest D
+    is that one."""
+    by_name = {r["number"]: r for r in rows}
+    out = {}
+    for scene, names in GROUPS.items():
+        mine = [by_name[n] for n in names if n in by_name]
+        if not mine:
+            continue
+        dev = {f"{D:g}": float(np.nanmean([abs(r["ratio_to_paper"][f"{D:g}"] - 1)
+                                            for r in mine])) for D in diameters}
+        best = min(dev, key=dev.get)
+        out[scene] = {"numbers": [r["number"] for r in mine], "mean_abs_deviation": dev,
+                      "best_D": float(best),
+                      "agreeing": [r["number"] for r in mine if f"{r['best_D']:g}" == best]}
+    return out
+
+
 def main(stem: str, rundirs: list[str]) -> None:
     ours = collect(rundirs)
     diameters = sorted({D for v in ours.values() for D in v})
@@ -183,14 +220,17 @@ def main(stem: str, rundirs: list[str]) -> None:
         at = {D: ours[key][D] for D in diameters if D in ours[key]}
         pulls = {D: (v["value"] - paper) / v["error"] if v["error"] > 0 else
                  (np.inf if v["value"] != paper else 0.0) for D, v in at.items()}
-        finite = {D: abs(x) for D, x in pulls.items() if np.isfinite(x)}
-        best = min(finite, key=finite.get) if finite else \
-            min(at, key=lambda D: abs(at[D]["value"] - paper))
+        # nearest in value; the pull (in units of our error) says whether
+        # the nearest is also consistent with the paper's number
+        best = min(at, key=lambda D: abs(at[D]["value"] - paper)
+                   if np.isfinite(at[D]["value"]) else np.inf)
         rows.append({"number": key, "paper": paper, "paper_says": where,
                      "ours": {f"{D:g}": at[D] for D in at},
                      "ratio_to_paper": {f"{D:g}": at[D]["value"] / paper for D in at},
-                     "pull": {f"{D:g}": pulls[D] for D in at}, "best_D": best})
+                     "pull": {f"{D:g}": pulls[D] for D in at}, "best_D": best,
+                     "consistent_at_best_D": bool(abs(pulls[best]) <= 2.0)})
     extra = {k: {f"{D:g}": v for D, v in ours[k].items()} for k in ours if k not in PAPER}
+    groups = group_fits(rows, diameters)
 
     fig, (ax, ax_t) = plt.subplots(1, 2, figsize=(17, 7.5), layout="constrained",
                                    gridspec_kw={"width_ratios": [1, 1.35]})
@@ -220,7 +260,7 @@ def main(stem: str, rundirs: list[str]) -> None:
     figio.save(fig, stem, {
         "description": "the paper's numbers beside ours at each D; error: the larger of "
                        "the seed spread of the mean and the runs' own standard error",
-        "rows": rows, "other_numbers": extra, "diameters": diameters,
+        "rows": rows, "groups": groups, "other_numbers": extra, "diameters": diameters,
         "holes": HOLES, "vibrated": VIBRATED, "regimes": REGIMES,
         "collisions_counted": COLLISIONS,
         "engine": figio.engines([trajectory.read_run(d) for d in dict.fromkeys(rundirs)]),

@@ -11,11 +11,9 @@ frictionless and with mu = 0.5 (setting MUS). For each run: the head h
 rate W over the steady window (scripts/beverloo.summarise). Panels: v0
 against sqrt(h) with Torricelli's sqrt(2 g h); W against h. A fluid's v0
 would grow as sqrt(2 g h); the draining hopper's exit velocity falls with
-the fill height at 0.3-0.4 of that rate (fig 6, README).
+the fill height at a fraction of that rate (fig6.json: depth_slope).
 """
 from __future__ import annotations
-
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np

@@ -18,7 +18,7 @@ softness s: the overlap at vmax in D), and the time step dt/tc =
              to come to rest;
   hopper     decks/hopper.in, a = 10 D, t_max 0.6, from the default settled
              bed: mean exit velocity and discharge rate over t = 0.15-0.6;
-  vibrate    decks/vibrate.in, Gamma = 3 (A = 1.6 D, omega = 50), t_run
+  vibrate    decks/vibrate.in, Gamma = 3 (omega = 50, A from the deck's D), t_run
              0.6, moving floor, from the default settled bed: the bed's
              expansion (its free surface) and the rise of its centre of
              mass, over the last two floor periods.
@@ -61,6 +61,7 @@ import concurrent.futures as cf
 import json
 import math
 import os
+from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -104,7 +105,12 @@ SETTLE = {"t_max": 1.5}
 HOPPER_T_MAX = 0.6
 HOPPER = {"a": 10, "t_max": HOPPER_T_MAX}
 HOPPER_WINDOW = (0.15, HOPPER_T_MAX)
-VIBRATE = {"A_D": 1.6, "omega": 50.0, "t_run": 0.6, "H": 1.5, "floor": "moving"}
+# the vibrated bed at Gamma = A omega^2 / g = 3, A in units of the deck's D
+VIBRATE_GAMMA, VIBRATE_OMEGA = 3.0, 50.0
+_VIB = {k: float(schema.specs("vibrate")[k].default) for k in ("D", "g")}
+_A_D = VIBRATE_GAMMA * _VIB["g"] / (VIBRATE_OMEGA ** 2 * _VIB["D"])
+VIBRATE = {"A_D": float(f"{_A_D:.4g}"), "omega": VIBRATE_OMEGA, "t_run": 0.6, "H": 1.5,
+           "floor": "moving"}
 VIB_PERIODS = 2   # the expansion is averaged over the last 2 floor periods
 OBSERVABLES = {
     "collision": ("e_mean", "e_worst", "peak_overlap"),
@@ -221,7 +227,7 @@ def describe(rundir: Path) -> dict:
 # ---- measurements -------------------------------------------------------------
 def measure_collision(d: Path, model: dict) -> dict:
     record, traj = trajectory.load_run(d)
-    var = record["variables"]
+    var = record["inputs"]
     hits = collision.measure(traj, "pair", int(var["copies"]), model["dt"])
     e = np.array([h.e for h in hits])
     peaks = np.array([h.peak_overlap for h in hits])
@@ -640,7 +646,8 @@ def main(stem: str, rundirs: list[str]) -> None:
         "scenes": {"collision": COLLISION, "settle": {**SETTLE, "seeds": SEEDS},
                    "hopper": {**HOPPER, "window": HOPPER_WINDOW, "jitter": JITTER,
                               "jitter_seeds": JITTER_SEEDS},
-                   "vibrate": {**VIBRATE, "averaged_over_periods": VIB_PERIODS}},
+                   "vibrate": {**VIBRATE, "Gamma": VIBRATE_GAMMA,
+                               "averaged_over_periods": VIB_PERIODS}},
         "fit": {"max_dt_over_tc": FIT_MAX_DT_OVER_TC, "max_overlap_tol": FIT_MAX_TOL},
         "engines": figio.engines([{"engine": p["engine"],
                                    "engine_version": p.get("engine_version")}

@@ -43,7 +43,6 @@ guard verdict; `guards`: where they sit).
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt

@@ -21,6 +21,10 @@ from workflow import execute, schema
 REPO = Path(__file__).resolve().parent.parent
 ENGINES = runner.ENGINES
 SEEDS = (15485863, 32452843)  # primes > 10000, as LIGGGHTS needs
+# the settling deck's D: tests whose measured numbers (in their docstrings)
+# were established on its bed pin their scene to it, whatever D the
+# scene's own deck takes by default
+SETTLED_D = float(schema.specs("settle")["D"].default)
 
 
 def pytest_collection_modifyitems(items):

@@ -7,7 +7,7 @@ v0 (m R^2/I) / (1 + m R^2/I) = 2/3 v0 for a disk (I = m R^2 / 2).
 import numpy as np
 import pytest
 
-from analysis import settling
+from analysis import settling, trajectory
 from conftest import ENGINES
 
 MU, G, V0 = 0.5, 40.0, 1.0
@@ -16,7 +16,8 @@ MU, G, V0 = 0.5, 40.0, 1.0
 def slide(run_scene, engine, kind):
     rundir = run_scene("slide", engine, kind=kind, v0=V0, mu_wall=MU, g=G)
     t, vx, w, y = settling.read_columns(rundir / "slide.txt", 4).T
-    return t, vx, w * (0.5 * 0.03)  # omega R, R = D/2
+    R = 0.5 * float(trajectory.read_printed(rundir, "CONTACT MODEL")["D"])
+    return t, vx, w * R
 
 
 @pytest.mark.parametrize("engine", ENGINES)

@@ -2,21 +2,21 @@
 silently accepted, no mixed outputs. One test per point of the issue; the
 docs' table of refusals (docs/refusals.md) lists the messages."""
 import json
-import os
 import shutil
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
 
 from analysis import hopper, trajectory
-from conftest import ENGINES, REPO, SEEDS, runner
+from conftest import ENGINES, REPO
 from workflow import schema
 
 RUN_PY = [sys.executable, "-m", "scripts.run"]
 SMALL = {"side": 10}   # 100 disks, settled to rest
+# a bed the hopper deck takes as it is: settled at the hopper's own D
+HOPPER_BED = {**SMALL, "D": schema.specs("hopper")["D"].default}
 
 
 def cli(*args, cwd=REPO):
@@ -123,14 +123,14 @@ def test_bed_of_another_diameter_is_refused(settled_bed, tmp_path):
 
 
 def test_bed_of_another_engine_is_refused(settled_bed, tmp_path):
-    bed = settled_bed("lammps", **SMALL)
+    bed = settled_bed("lammps", **HOPPER_BED)
     line = one_line(cli("decks/hopper.in", tmp_path / "h", "--engine", "liggghts",
                         "-v", "bed", bed / "bed.data"))
     assert "written by lammps, but this run is on liggghts" in line
 
 
 def test_bed_without_velocities_is_refused(settled_bed, tmp_path):
-    bed = settled_bed("lammps", **SMALL)
+    bed = settled_bed("lammps", **HOPPER_BED)
     text = (bed / "bed.data").read_text()
     (tmp_path / "bed.data").write_text(text.split("\nVelocities")[0] + "\n")
     shutil.copy(bed / "screen.log", tmp_path / "screen.log")
@@ -142,7 +142,7 @@ def test_bed_without_velocities_is_refused(settled_bed, tmp_path):
 @pytest.mark.engine
 def test_bed_that_did_not_come_to_rest_needs_asking(settled_bed, tmp_path):
     """A settling cut short (settled 0) is refused, unless asked for."""
-    hot = settled_bed("lammps", side=10, t_min=0.05, t_max=0.05)
+    hot = settled_bed("lammps", **HOPPER_BED, t_min=0.05, t_max=0.05)
     assert "settled 0" in (hot / "screen.log").read_text()
     line = one_line(cli("decks/hopper.in", tmp_path / "h", "-v", "bed", hot / "bed.data",
                         "-v", "t_max", "0.02"))
@@ -177,7 +177,7 @@ def test_deck_refuses_a_hole_no_wider_than_a_disk(raw_engine, engine):
 
 # ---- 6: paths -------------------------------------------------------------------
 def test_relative_bed_path_is_read_from_the_callers_directory(settled_bed, tmp_path):
-    bed = settled_bed("lammps", **SMALL)
+    bed = settled_bed("lammps", **HOPPER_BED)
     shutil.copytree(bed, tmp_path / "mybed")
     ok = cli(REPO / "decks" / "hopper.in", "runs-here/h", "-v", "bed", "mybed/bed.data",
              "-v", "t_max", "0.02", "--quiet", cwd=tmp_path)

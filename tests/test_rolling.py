@@ -5,8 +5,8 @@ rolling damping, LIGGGHTS `rolling_friction epsd2`, which is that model
 import numpy as np
 import pytest
 
-from analysis import hopper, settling, surface
-from conftest import ENGINES
+from analysis import hopper, settling, surface, trajectory
+from conftest import ENGINES, SETTLED_D
 
 MU, MU_ROLL, G, V0 = 0.5, 0.05, 40.0, 1.0
 
@@ -21,7 +21,7 @@ def test_a_rolling_disk_slows_as_the_model_says(run_scene, engine):
     steady = t > 0.01
     decel = -np.polyfit(t[steady], vx[steady], 1)[0]
     assert decel == pytest.approx(2.0 / 3.0 * MU_ROLL * G, rel=0.02)
-    R = 0.5 * 0.03
+    R = 0.5 * float(trajectory.read_printed(rundir, "CONTACT MODEL")["D"])
     assert np.allclose(w[steady] * R, -vx[steady], rtol=1e-3)
 
 
@@ -71,4 +71,5 @@ PILE_MU_ROLL = (0.0, 0.05, 0.2)
 
 def pile(shared_scene, engine, mu_roll):
     return shared_scene("hopper", engine, bed={"side": 20, "dispersity": 0.15},
-                        a=10, mu=MU, mu_wall=MU, mu_roll=mu_roll, t_max=4, t_quiet=0.1)
+                        D=SETTLED_D, a=10, mu=MU, mu_wall=MU, mu_roll=mu_roll, t_max=4,
+                        t_quiet=0.1)

@@ -1,5 +1,4 @@
 """The runner: engines, MPI ranks, failures, and what counts as finished."""
-import os
 import signal
 import subprocess
 import sys

@@ -57,7 +57,7 @@ def test_bed_matches_the_paper(beds, which):
 
 @pytest.mark.parametrize("which", ["lammps", "liggghts"])
 def test_energy_decays_to_rest(beds, which):
-    t, ke = beds[which]["energy"][:, 0], beds[which]["energy"][:, 1]
+    ke = beds[which]["energy"][:, 1]
     limit = beds[which]["result"]["ke_limit"]
     assert ke[-1] < limit
     # after the fall has peaked, it decays on average: each quarter of the

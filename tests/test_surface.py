@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from analysis import structure, surface
-from conftest import run_notebook
+from conftest import SETTLED_D, run_notebook
 
 D, W, H = 0.03, 1.0, 0.6
 
@@ -88,8 +88,8 @@ def test_real_discharge(shared_scene):
     50-75)."""
     from analysis import hopper
 
-    run = hopper.load(shared_scene("hopper", "lammps", a=8, mu=0.5, mu_wall=0.5,
-                                   t_max=0.8, t_quiet=0.1))
+    run = hopper.load(shared_scene("hopper", "lammps", D=SETTLED_D, a=8, mu=0.5,
+                                   mu_wall=0.5, t_max=0.8, t_quiet=0.1))
     D, L = run.model["D"], run.scene["L"]
     bottoms = []
     for frac in (0.05, 0.15, 0.25, 0.35):

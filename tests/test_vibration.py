@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from analysis import trajectory, vibration
-from conftest import ENGINES, SEEDS, run_notebook, runner
+from conftest import ENGINES, SEEDS, SETTLED_D, run_notebook, runner
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -26,7 +26,7 @@ def test_floor_imparts_its_velocity(run_scene, engine, floor, v_in, phase):
     _, traj = trajectory.load_run(rundir)
     kick = trajectory.read_printed(rundir, "FLOOR KICK")
     model = trajectory.read_printed(rundir, "CONTACT MODEL")
-    assert kick["v_top"] == pytest.approx(0.5 * 0.03 * 200.0)
+    assert kick["v_top"] == pytest.approx(0.5 * model["D"] * 200.0)
     v = traj.vel[-1, 0]
     assert v[0] == pytest.approx(0.0, abs=1e-9)
     bounce, push = model["e"] * v_in, (1 + model["e"]) * kick["v_wall"]
@@ -38,15 +38,17 @@ def test_floor_imparts_its_velocity(run_scene, engine, floor, v_in, phase):
 @pytest.fixture(scope="module")
 def vibrated(shared_scene):
     """vibrated(engine, A_D, omega, floor, t_run, seed, **variables) ->
-    (summary, trajectory, model, scene), each run once."""
+    (summary, trajectory, model, scene), each run once, on the settling
+    deck's bed (D = SETTLED_D: Gamma = A_D D omega^2 / g below is its)."""
     cache = {}
 
     def _run(engine, A_D, omega=50.0, floor="moving", t_run=0.6, seed=SEEDS[0],
              **variables):
         key = (engine, A_D, omega, floor, t_run, seed, tuple(sorted(variables.items())))
         if key not in cache:
-            rundir = shared_scene("vibrate", engine, bed={"seed": seed}, A_D=A_D,
-                                  omega=omega, floor=floor, t_run=t_run, **variables)
+            rundir = shared_scene("vibrate", engine, bed={"seed": seed}, D=SETTLED_D,
+                                  A_D=A_D, omega=omega, floor=floor, t_run=t_run,
+                                  **variables)
             cache[key] = vibration.load(rundir)
         return cache[key]
     return _run
@@ -74,16 +76,24 @@ def test_above_gamma_one_the_bed_expands(vibrated):
     assert y.max() < scene["H"] and np.all(y.min(axis=1) > s["floor_y"])
 
 
-def test_the_stationary_floor_cannot_start_a_bed_at_rest(vibrated):
+def test_the_stationary_floor_cannot_start_a_bed_at_rest(vibrated, settled_bed):
     """The paper's stationary floor kicks a disk only when the disk's
     contact with it ends. At Gamma = 8 (omega = 50) a settled bed at rest on
     it stays at rest (kinetic energy per disk below 1e-4 m g D all along);
     the same bed stirred to kT = 0.1 at t = 0 is kept fluid by the kicks
     (kinetic energy above 0.1 m g D in the second half, where a bed left
-    alone would have cooled to rest long before) and expands."""
-    rest, _, model, _ = vibrated("lammps", 4.267, floor="stationary", t_run=0.3)
+    alone would have cooled to rest long before) and expands. At rest means
+    at rest in the run's own spring: the bed's overlaps are those of its
+    settling spring, and in a stiffer one they spring open and break floor
+    contacts, each of which the floor answers with a kick; so the run takes
+    the settling run's spring (its vmax and overlap_tol give the same kn)."""
+    bed = trajectory.read_printed(settled_bed("lammps"), "CONTACT MODEL")
+    same_spring = {"vmax": bed["vmax"], "overlap_tol": bed["overlap_tol"]}
+    rest, _, model, _ = vibrated("lammps", 4.267, floor="stationary", t_run=0.3,
+                                 **same_spring)
+    assert model["kn"] == pytest.approx(bed["kn"], rel=1e-9)
     stirred, _, _, _ = vibrated("lammps", 4.267, floor="stationary", t_run=0.3,
-                               kT_start=0.1)
+                               kT_start=0.1, **same_spring)
     mgD = model["m"] * model["g"] * model["D"]
     assert rest["Gamma"] == pytest.approx(8.0, rel=0.01)
     assert rest["ke_max"] < 1e-4 * mgD

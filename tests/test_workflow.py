@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from conftest import REPO
-from workflow import build, figures, schema
+from workflow import build, decks, figures, schema
 
 PARTS = ("decks", "workflow", "scripts", "analysis")
 
@@ -72,17 +72,19 @@ def other_value(spec):
 def test_a_run_names_its_bed():
     """A hopper run's identity holds its bed's parameters; the values the
     two share (D, e, g) are the run's own and pass to the bed."""
-    run = schema.Run.make("hopper", {"a": 8, "D": 0.025, "bed.seed": 32452843})
-    assert run.name == "D~0.025_a~8_bed.seed~32452843"
-    assert run.upstream().name == "D~0.025_seed~32452843"
-    assert schema.Run.make("hopper", {"a": 8}).upstream().name == schema.DEFAULT_NAME
+    run = schema.Run.make("hopper", {"a": 8, "D": 0.02, "bed.seed": 32452843})
+    assert run.name == "D~0.02_a~8_bed.seed~32452843"
+    assert run.upstream().name == "D~0.02_seed~32452843"
+    # the hopper's own default D passes to its bed as well
+    own = schema.specs("hopper")["D"].default
+    assert schema.Run.make("hopper", {"a": 8}).upstream() == schema.Run.make("settle", {"D": own})
     with pytest.raises(schema.ParameterError, match="give D instead"):
         schema.Run.make("hopper", {"bed.D": 0.02})
 
 
 def test_non_canonical_names_are_refused():
     for scene_name, name, canonical in (("settle", "e~0.95", "default"),
-                                        ("hopper", "a~7_D~0.025", "D~0.025_a~7"),
+                                        ("hopper", "a~7_D~0.02", "D~0.02_a~7"),
                                         ("settle", "e~0.950", "default")):
         with pytest.raises(schema.ParameterError, match=f"the same run is {scene_name}/{canonical}"):
             schema.parse(scene_name, name)
@@ -102,15 +104,15 @@ def test_dispersity_is_part_of_the_disordered_bed():
 
 
 def test_new_values_are_built_beside_the_defaults():
-    """make fig6 D=0.025 HOLES="8 15": runs spelling D~0.025 and a~8, a
+    """make fig6 D=0.02 HOLES="8 15": runs spelling D~0.02 and a~8, a
     figure beside the paper's, and the default runs untouched."""
-    settings = build.settings_from('D=0.025 HOLES=8\\ 15', None)
+    settings = build.settings_from('D=0.02 HOLES=8\\ 15', None)
     fig6 = figures.figure("fig6")
     runs = figures.runs(fig6, settings)
-    assert [r.name for r in runs] == ["D~0.025_a~8", "D~0.025_a~15"]
-    assert all(r.upstream().name == "D~0.025" for r in runs)
+    assert [r.name for r in runs] == ["D~0.02_a~8", "D~0.02_a~15"]
+    assert all(r.upstream().name == "D~0.02" for r in runs)
     [(fig, variant)] = build.figure_targets(["fig6"], settings, "figures")
-    assert figures.stem(fig, variant) == Path("figures/fig6/D~0.025_holes~8+15")
+    assert figures.stem(fig, variant) == Path("figures/fig6/D~0.02_holes~8+15")
     default = figures.runs(fig6, {})
     assert not set(default) & set(runs)
     assert figures.variant_name(fig6, {}) == ""
@@ -139,11 +141,11 @@ def test_a_setting_no_figure_takes_is_refused():
 
 def test_study_file(tmp_path):
     study = tmp_path / "study.yaml"
-    study.write_text("D: 0.025\nHOLES: [8, 15]\nENGINE: liggghts\n")
+    study.write_text("D: 0.02\nHOLES: [8, 15]\nENGINE: liggghts\n")
     settings = build.settings_from("E=0.9", str(study))
-    assert settings == {"D": "0.025", "holes": "8 15", "engine": "liggghts", "e": "0.9"}
+    assert settings == {"D": "0.02", "holes": "8 15", "engine": "liggghts", "e": "0.9"}
     runs = figures.runs(figures.figure("fig6"), settings)
-    assert runs[0].name == "D~0.025_a~8_e~0.9_engine~liggghts"
+    assert runs[0].name == "D~0.02_a~8_e~0.9_engine~liggghts"
 
 
 def test_paper_tier_launches_only_the_papers_runs():
@@ -192,15 +194,19 @@ def test_an_edited_include_reruns_exactly_its_runs(workspace):
     made = build_in(workspace, *STUDY)
     assert made.returncode == 0, made.stdout + made.stderr
     assert planned(build_in(workspace, *STUDY, dry=True).stdout) == []
+    # a comment changes no command: nothing reruns
+    with open(workspace / "decks/common/hole_geometry.in", "a") as f:
+        f.write("# a comment, edited\n")
+    assert planned(build_in(workspace, *STUDY, dry=True).stdout) == []
     # an include only LIGGGHTS runs read
     with open(workspace / "decks/liggghts/dump.in", "a") as f:
-        f.write("# edited\n")
+        f.write("variable edited equal 1\n")
     assert planned(build_in(workspace, *STUDY, dry=True).stdout) == sorted(
         f"{t}/done.json" for t in ("collision/engine~liggghts", "floor_probe/engine~liggghts"))
     # the hole's geometry: the floor probes, not the collisions
     shutil.copy(REPO / "decks/liggghts/dump.in", workspace / "decks/liggghts/dump.in")
     with open(workspace / "decks/common/hole_geometry.in", "a") as f:
-        f.write("# edited\n")
+        f.write("variable edited equal 1\n")
     assert planned(build_in(workspace, *STUDY, dry=True).stdout) == sorted(
         f"{t}/done.json" for t in ("floor_probe/default", "floor_probe/engine~liggghts"))
 
@@ -247,3 +253,12 @@ def test_an_interrupted_build_redoes_only_what_did_not_finish(workspace, signum)
         if d in finished:
             assert record["finished_at"] == finished[d]
     assert planned(build_in(workspace, *SLOW_STUDY, dry=True).stdout) == []
+
+
+def test_a_digest_reads_commands_not_comments():
+    """What the engine executes, not how it is explained: a comment or a
+    `#:` annotation outside quotes is no command; a `#` inside quotes is."""
+    text = ('# header\nvariable a index 1   #: real [0,1]\n\n'
+            'print "x # kept"  # dropped\nprint \'b\'   # dropped\n')
+    assert decks.commands(text) == 'variable a index 1\nprint "x # kept"\nprint \'b\''
+    assert decks.commands(text) != decks.commands(text.replace("index 1", "index 2"))

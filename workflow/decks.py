@@ -190,10 +190,30 @@ def constant(deck: Path, name: str, engine: str | None = None) -> float:
         raise KeyError(f"{deck}: {name} is a formula ({d.expression}), not a number") from None
 
 
+def commands(text: str) -> str:
+    """A deck's text as the engine executes it: comments (from a `#`
+    outside quotes to the end of the line) and blank lines removed, runs
+    of blanks made one."""
+    out = []
+    for line in text.splitlines():
+        quote, kept = None, []
+        for ch in line:
+            if quote is None and ch == "#":
+                break
+            if ch in "'\"":
+                quote = None if quote == ch else (ch if quote is None else quote)
+            kept.append(ch)
+        words = "".join(kept).split()
+        if words:
+            out.append(" ".join(words))
+    return "\n".join(out)
+
+
 def digest(deck: Path, engine: str, values: dict | None = None) -> str:
-    """sha256 of the deck and of every file a run of it on `engine` with
-    these input values reads (paths relative to decks/ and contents): it
-    changes exactly when a file the run uses changes."""
+    """sha256 of the commands (`commands`: a comment or an annotation
+    changes no result) of the deck and of every file a run of it on
+    `engine` with these input values reads, each with its path relative
+    to decks/: it changes exactly when a command the run executes changes."""
     _, files = scan(deck, engine, values)
     h = hashlib.sha256()
     for path in sorted(files):
@@ -201,5 +221,5 @@ def digest(deck: Path, engine: str, values: dict | None = None) -> str:
             label = str(path.relative_to(DECKS))
         except ValueError:
             label = path.name
-        h.update(label.encode() + b"\0" + path.read_bytes() + b"\0")
+        h.update(label.encode() + b"\0" + commands(path.read_text()).encode() + b"\0")
     return h.hexdigest()[:16]

@@ -274,6 +274,11 @@ def _inputs_of(fig: Figure, resolved: dict) -> set[str]:
     return names
 
 
+def default_run(name: str, k: int = 0) -> schema.Run:
+    """Run k of figure `name` at the defaults (what its plan names first)."""
+    return runs(figure(name), {})[k]
+
+
 def apply(plan: Plan, deck_settings: dict[str, str], used: set) -> schema.Run:
     """The run of a plan with the user's deck-input settings applied."""
     s = schema.scene(plan.scene)
