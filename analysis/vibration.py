@@ -30,15 +30,26 @@ def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
                height: float) -> float:
     """Mean free-surface height above the floor [L]: the height the bed
     occupies (analysis.surface's half-close-packing surface, averaged over
-    the columns away from the side walls)."""
+    the columns away from the side walls that hold one). nan when most
+    columns hold no cell at half close packing: a bed blown into a gas has
+    no free surface, and counting its empty columns as height 0 would
+    report a bed that grew tenfold as one that shrank."""
     x, h = surface.free_surface(pos - [0.0, floor_y], D, width, height)
-    inner = (x > 2 * D) & (x < width - 2 * D)
-    return float(h[inner].mean())
+    inner = h[(x > 2 * D) & (x < width - 2 * D)]
+    dense = inner > 0.0
+    if dense.mean() < 0.5:
+        return float("nan")
+    return float(inner[dense].mean())
 
 
 def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
-    """Mean of h(t)/h(0) - 1 over t >= t_from: the bed's volume expansion."""
-    return float(np.mean(heights[t >= t_from]) / heights[0] - 1.0)
+    """Mean of h(t)/h(0) - 1 over t >= t_from: the bed's volume expansion;
+    nan when the bed has no free surface (bed_height) at t = 0 or in most
+    frames of the window."""
+    late = heights[t >= t_from]
+    if np.isnan(heights[0]) or np.isnan(late).mean() > 0.5:
+        return float("nan")
+    return float(np.nanmean(late) / heights[0] - 1.0)
 
 
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:

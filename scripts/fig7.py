@@ -110,8 +110,10 @@ def main(stem: str, rundirs: list[str]) -> None:
             ax.set_ylim(-0.02, H + 0.02)
             ax.set_aspect("equal")
             ax.set_title(f"{floor} floor, t = {s['t'][-1]:.2f}\n"
-                         f"expansion {100 * s['expansion']:.0f}%, "
-                         f"kT {s['T_initial']:.2g} -> {s['T_final']:.2g}", fontsize=9)
+                         + (f"expansion {100 * s['expansion']:.0f}%, "
+                            if np.isfinite(s["expansion"]) else
+                            f"no free surface, centre of mass +{100 * s['com_expansion']:.0f}%, ")
+                         + f"kT {s['T_initial']:.2g} -> {s['T_final']:.2g}", fontsize=9)
             late = np.flatnonzero(s["t"] >= 0.5 * scene["t_run"])
             prof = vibration.profiles(traj, s["floor_y"], late, D, L, H)
             prof0 = vibration.profiles(traj, s["floor_y"], np.array([0]), D, L, H)

@@ -19,9 +19,9 @@ softness s: the overlap at vmax in D), and the time step dt/tc =
   hopper     decks/hopper.in, a = 10 D, t_max 0.6, from the default settled
              bed: mean exit velocity and discharge rate over t = 0.15-0.6;
   vibrate    decks/vibrate.in, Gamma = 3 (omega = 50, A from the deck's D), t_run
-             0.6, moving floor, from the default settled bed: the bed's
-             expansion (its free surface) and the rise of its centre of
-             mass, over the last two floor periods.
+             0.6, moving floor, from the default settled bed: the rise of
+             the bed's centre of mass over the last two floor periods (a
+             bed thrown up as a slug has no free surface at some phases).
 
 Grid: overlap_tol in TOLS (kn over three decades) and steps_per_contact in
 STEPS (dt/tc = 0.01 ... 0.67, past the blow-up), plus one stiffer spring
@@ -111,29 +111,29 @@ _VIB = {k: float(schema.specs("vibrate")[k].default) for k in ("D", "g")}
 _A_D = VIBRATE_GAMMA * _VIB["g"] / (VIBRATE_OMEGA ** 2 * _VIB["D"])
 VIBRATE = {"A_D": float(f"{_A_D:.4g}"), "omega": VIBRATE_OMEGA, "t_run": 0.6, "H": 1.5,
            "floor": "moving"}
-VIB_PERIODS = 2   # the expansion is averaged over the last 2 floor periods
+VIB_PERIODS = 2   # the rise is averaged over the last 2 floor periods
 OBSERVABLES = {
     "collision": ("e_mean", "e_worst", "peak_overlap"),
     "settle": ("bottom_density", "ordered_layers", "top_height", "rest_time"),
     "hopper": ("v_exit", "rate"),
-    "vibrate": ("expansion", "com_expansion"),
+    "vibrate": ("com_expansion",),
 }
 # the observables a setting must get right (the settling bed's time to rest
 # is reported, not asked: it costs time, it is no property of the bed)
 HEADLINE = {"collision": ("e_mean", "e_worst"),
             "settle": ("bottom_density", "ordered_layers", "top_height"),
-            "hopper": ("v_exit", "rate"), "vibrate": ("expansion", "com_expansion")}
+            "hopper": ("v_exit", "rate"), "vibrate": ("com_expansion",)}
 LABELS = {
     "e_mean": "restitution, phase mean", "e_worst": "restitution, worst phase",
     "peak_overlap": "peak overlap vs exact", "bottom_density": "bottom packing",
     "ordered_layers": "ordered layers", "top_height": "top of the bed",
     "rest_time": "time to rest (not asked)", "v_exit": "mean exit velocity",
-    "rate": "discharge rate", "expansion": "expansion (free surface)",
+    "rate": "discharge rate",
     "com_expansion": "centre-of-mass rise",
 }
 COLOURS = {"e_mean": "C0", "e_worst": "C1", "peak_overlap": "C2",
            "bottom_density": "C0", "ordered_layers": "C1", "top_height": "C2",
-           "rest_time": "C7", "v_exit": "C0", "rate": "C1", "expansion": "C0",
+           "rest_time": "C7", "v_exit": "C0", "rate": "C1",
            "com_expansion": "C1"}
 ERROR_FLOOR = 1e-6  # errors of exactly 0 are drawn here
 RANK_BY_STEPS = {"collision"}
@@ -267,10 +267,11 @@ def measure_hopper(d: Path, model: dict) -> dict:
 
 
 def measure_vibrate(d: Path, model: dict) -> dict:
-    """The expansion as analysis.vibration.summary measures it (mean bed
-    height above the floor over the window / its height at t = 0, minus 1),
-    over the last VIB_PERIODS floor periods; only those frames are read
-    for the surface (the free surface of every frame is what costs)."""
+    """The rise of the bed's centre of mass above the floor, over the last
+    VIB_PERIODS floor periods, relative to t = 0. Not the free-surface
+    expansion: at Gamma = 3 the bed is thrown up as a slug and is, at some
+    phases, nowhere half close-packed, so it has no free surface
+    (analysis.vibration.bed_height gives nan there)."""
     _, traj = trajectory.load_run(d)
     scene = trajectory.read_printed(d, "VIBRATE PARAMETERS")
     record = vibration.read_record(d / "vibrate.txt")
@@ -278,12 +279,9 @@ def measure_vibrate(d: Path, model: dict) -> dict:
     t_from = scene["t_run"] - VIB_PERIODS * scene["period"]
     frames = np.concatenate([[0], np.flatnonzero(t >= t_from)])
     y_w = np.interp(t, record["t"], record["floor_y"])
-    h = np.array([vibration.bed_height(traj.pos[f], model["D"], scene["L"], y_w[f],
-                                       scene["H"]) for f in frames])
     com = traj.pos[frames, :, 1].mean(axis=1) - y_w[frames]
     overlap = settling.read_columns(d / "overlap.txt", 3)
-    return {"expansion": float(h[1:].mean() / h[0] - 1.0),
-            "com_expansion": float(com[1:].mean() / com[0] - 1.0),
+    return {"com_expansion": float(com[1:].mean() / com[0] - 1.0),
             "window": [float(t[frames[1]]), float(t[frames[-1]])],
             "max_overlap_over_D": float(np.nanmax(overlap[:, 1:]) / model["D"])}
 
@@ -556,8 +554,7 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict) -> No
     spring; (f) against the softness at the default dt, with the fits; error
     bars: the noise of one run."""
     styles = {"settle/bottom_density": "C0", "settle/top_height": "C1",
-              "hopper/v_exit": "C2", "hopper/rate": "C3", "vibrate/expansion": "C4",
-              "vibrate/com_expansion": "C5"}
+              "hopper/v_exit": "C2", "hopper/rate": "C3", "vibrate/com_expansion": "C5"}
     for k, (key, c) in enumerate(styles.items()):
         scene, obs = key.split("/")
         fit = fits.get(key)

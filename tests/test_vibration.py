@@ -245,3 +245,25 @@ def test_a_floor_with_a_hole_loses_disks_into_the_catch_floor(shared_scene, engi
 def test_only_the_stationary_floor_has_a_hole(run_scene):
     with pytest.raises(runner.RunError, match="only the stationary floor has a hole"):
         run_scene("vibrate", "lammps", a=5, floor="moving", t_run=0.01)
+
+
+def test_a_gas_has_no_free_surface():
+    """bed_height: a packed bed's height is its top; a bed blown into a
+    dilute gas (nowhere half close-packed) has no free surface, nan, and
+    not height 0, which made a tenfold expanded bed read as a shrunk one;
+    expansion is nan with it."""
+    D, L = 0.03, 1.0
+    per_row = int(L / D) - 1
+    xs = D * (np.arange(per_row) + 1.0)
+    packed = np.array([(x, D * (0.5 + 0.866 * j)) for j in range(10) for x in xs])
+    top = packed[:, 1].max()
+    assert vibration.bed_height(packed, D, L, 0.0, 1.0) == pytest.approx(top, abs=2 * D)
+    rng = np.random.default_rng(1)
+    gas = np.column_stack([rng.uniform(D, L - D, packed.shape[0]),
+                           rng.uniform(D, 3.0, packed.shape[0])])
+    assert np.isnan(vibration.bed_height(gas, D, L, 0.0, 3.0))
+    t = np.array([0.0, 1.0, 2.0])
+    heights = np.array([top, np.nan, np.nan])
+    assert np.isnan(vibration.expansion(t, heights, 0.5))
+    assert vibration.expansion(t, np.array([top, 1.1 * top, 1.3 * top]), 0.5) \
+        == pytest.approx(0.2)

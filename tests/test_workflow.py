@@ -185,6 +185,28 @@ def planned(out: str) -> list[str]:
                   for line in out.splitlines() if "output:" in line and "/runs/" in line)
 
 
+def test_a_figure_whose_runs_are_missing_is_rebuilt_with_them(workspace):
+    """A fresh clone has the committed figures and no runs: Snakemake alone
+    would call such a figure up to date (nothing it reads is newer) and
+    make nothing. The build forces it, which plans its missing runs; a
+    figure whose runs all exist is left alone."""
+    (workspace / "figures").mkdir()
+    fig = figures.figure("contact")
+    for suffix in (".png", ".json"):
+        shutil.copy(REPO / "figures" / f"contact{suffix}", workspace / "figures")
+    wanted = sorted({f"{r.path('runs')}/done.json".removeprefix("runs/")
+                    for r in figures.runs(fig, {})})
+    dry = build_in(workspace, "contact", dry=True)
+    assert dry.returncode == 0, dry.stdout + dry.stderr
+    assert planned(dry.stdout) == wanted
+    chosen = build.figure_targets(["contact"], {}, str(workspace / "figures"))
+    for r in figures.runs(fig, {}):
+        (r.path(workspace / "runs")).mkdir(parents=True, exist_ok=True)
+        (r.path(workspace / "runs") / "done.json").write_text("{}")
+    assert build.with_missing_runs(chosen, str(workspace / "runs"), None,
+                                   str(workspace / "figures")) == []
+
+
 STUDY = ("collision/default", "collision/engine~liggghts", "collision/kind~wall",
          "floor_probe/default", "floor_probe/engine~liggghts")
 

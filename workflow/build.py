@@ -93,6 +93,43 @@ def run_target(text: str, settings: dict[str, str]) -> schema.Run:
     return run.with_params(**settings) if settings else run
 
 
+def figure_runs(fig: figures.Figure, variant: str, np_ranks: str | None) -> list[schema.Run]:
+    """The runs a figure rule reads (as the Snakefile names its inputs)."""
+    settings = figures.parse_variant(fig, variant)
+    if np_ranks:
+        settings["np"] = str(np_ranks)
+    return figures.runs(fig, settings)
+
+
+def with_missing_runs(targets: list[tuple[figures.Figure, str]], runs_root: str,
+                      np_ranks: str | None, figures_dir: str) -> list[str]:
+    """The figure files to rebuild because some of their runs are missing.
+    Snakemake leaves a figure whose file exists alone when its input runs
+    are missing (nothing it reads is newer), so a fresh clone with the
+    committed figures, or an emptied runs/, would rebuild nothing: such a
+    figure is forced, which makes its missing runs and reuses the others."""
+    out = []
+    for fig, variant in targets:
+        png = figures.stem(fig, variant, figures_dir).with_suffix(".png")
+        if png.exists() and any(not (r.path(runs_root) / "done.json").exists()
+                                for r in figure_runs(fig, variant, np_ranks)):
+            out.append(str(png))
+    return out
+
+
+def forcing(extra: list[str], files: list[str]) -> list[str]:
+    """Snakemake arguments with `files` added to --forcerun (merged into a
+    --forcerun the caller gave, which takes every word up to the next
+    option)."""
+    if not files:
+        return list(extra)
+    extra = list(extra)
+    if "--forcerun" in extra:
+        at = extra.index("--forcerun") + 1
+        return extra[:at] + files + extra[at:]
+    return extra + ["--forcerun", *files]
+
+
 def snakemake_command(targets: list[str], args) -> list[str]:
     exe = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or "snakemake"
     config = [f"runs={args.runs}", f"figures={args.figures}"]
@@ -107,7 +144,7 @@ def snakemake_command(targets: list[str], args) -> list[str]:
         raise BuildError(f"EXECUTOR={args.executor!r}: choose local or slurm")
     if args.dry_run:
         cmd += ["--dry-run"]
-    return cmd + list(args.snakemake) + targets
+    return cmd + targets + list(args.snakemake)   # --forcerun takes every word after it
 
 
 def snakemake_running(directory: Path) -> bool:
@@ -168,10 +205,14 @@ def main(argv=None) -> int:
                 files.append(str(run_target(t, settings).path(args.runs) / "done.json"))
             else:
                 names.append(t)
-        if names:
-            for fig, variant in figure_targets(names, settings, args.figures):
-                files.append(str(figures.stem(fig, variant, args.figures)) + ".png")
         args.np = settings.get("np")
+        forced = []
+        if names:
+            chosen = figure_targets(names, settings, args.figures)
+            files += [str(figures.stem(fig, variant, args.figures)) + ".png"
+                      for fig, variant in chosen]
+            forced = with_missing_runs(chosen, args.runs, args.np, args.figures)
+        args.snakemake = forcing(args.snakemake, forced)
         cmd = snakemake_command(files, args)
     except (figures.SettingError, schema.ParameterError, BuildError) as err:
         print(f"make: {err}", file=sys.stderr)
@@ -181,6 +222,9 @@ def main(argv=None) -> int:
         return 0
     print(f"build: {len(files)} target(s): " + " ".join(files[:6])
           + (" ..." if len(files) > 6 else ""), flush=True)
+    if forced:
+        print(f"build: {len(forced)} figure(s) rebuilt because some of their runs are "
+              "missing: " + " ".join(forced), flush=True)
     clear_stale_lock(cmd, REPO)
     os.execv(cmd[0], cmd)
 
