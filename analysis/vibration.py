@@ -44,12 +44,14 @@ def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
 
 def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
     """Mean of h(t)/h(0) - 1 over t >= t_from: the bed's volume expansion;
-    nan when the bed has no free surface (bed_height) at t = 0 or in most
-    frames of the window."""
+    nan unless the bed has a free surface (bed_height) at t = 0 and in every
+    frame of the window: a bed thrown up as a slug has one only at some
+    phases, and a mean over those alone would be a mean over the phases
+    where it is packed."""
     late = heights[t >= t_from]
-    if np.isnan(heights[0]) or np.isnan(late).mean() > 0.5:
+    if np.isnan(heights[0]) or np.isnan(late).any():
         return float("nan")
-    return float(np.nanmean(late) / heights[0] - 1.0)
+    return float(late.mean() / heights[0] - 1.0)
 
 
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:

@@ -84,15 +84,25 @@ def label_of(scene: str, inputs: dict) -> str:
     return f"{scene} {engine}"
 
 
-def breakdown(rundir: Path) -> dict:
+def breakdown(rundir: Path) -> dict | None:
     """Seconds per section of the engine's timing table, summed over the
-    run commands timed (the chute: its last one)."""
+    run commands timed (the chute: its last one). LAMMPS prints a table
+    (`Pair | min | avg | ...`); LIGGGHTS 3.8 prints `Pair  time (%) = s (pct)`
+    lines and has no Modify line (its fixes are in Other). None when the
+    run printed no table (the silo's re-feed loop runs with `pre no post
+    no`): no breakdown, rather than one of zeros."""
     text = (Path(rundir) / runner.SCREEN).read_text(errors="replace")
     out = {k: 0.0 for k in SECTIONS}
+    found = False
     for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)\s*\|"
                          r"\s*([\d.eE+-]+)?", text, flags=re.M):
         out[m.group(1)] += float(m.group(3) or m.group(2))
-    return out
+        found = True
+    for m in re.finditer(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = ([\d.eE+-]+)",
+                         text, flags=re.M):
+        out["Output" if m.group(1) == "Outpt" else m.group(1)] += float(m.group(2))
+        found = True
+    return out if found else None
 
 
 def neighbours(rundir: Path) -> dict:

@@ -263,7 +263,7 @@ def test_a_gas_has_no_free_surface():
                            rng.uniform(D, 3.0, packed.shape[0])])
     assert np.isnan(vibration.bed_height(gas, D, L, 0.0, 3.0))
     t = np.array([0.0, 1.0, 2.0])
-    heights = np.array([top, np.nan, np.nan])
-    assert np.isnan(vibration.expansion(t, heights, 0.5))
+    # a surface at only some phases of the window is no surface to average
+    assert np.isnan(vibration.expansion(t, np.array([top, 1.1 * top, np.nan]), 0.5))
     assert vibration.expansion(t, np.array([top, 1.1 * top, 1.3 * top]), 0.5) \
         == pytest.approx(0.2)
