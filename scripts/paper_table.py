@@ -232,21 +232,29 @@ def main(stem: str, rundirs: list[str]) -> None:
     extra = {k: {f"{D:g}": v for D, v in ours[k].items()} for k in ours if k not in PAPER}
     groups = group_fits(rows, diameters)
 
-    fig, (ax, ax_t) = plt.subplots(1, 2, figsize=(17, 7.5), layout="constrained",
-                                   gridspec_kw={"width_ratios": [1, 1.35]})
-    for k, row in enumerate(rows):
-        ratio = [row["ratio_to_paper"][f"{D:g}"] for D in diameters]
-        err = [row["ours"][f"{D:g}"]["error"] / row["paper"] for D in diameters]
-        ax.errorbar(np.array(diameters) + 0.0002 * (k - len(rows) / 2), ratio, yerr=err,
-                    marker="o", ms=4, capsize=2, lw=1, label=row["number"],
-                    color=f"C{k % 10}", ls="-" if k < 10 else "--")
-    ax.axhline(1.0, color="k", lw=1)
-    ax.set_xlabel("disk diameter D [L] (the paper: 0.02 to 0.03)")
-    ax.set_ylabel("ours / the paper's")
-    ax.set_xticks(diameters)
-    ax.set_title("Every number the paper reports, rebuilt at each D of its range\n"
-                 "(nothing else changed; bars: the error of our value)", fontsize=10)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    fig = plt.figure(figsize=(18, 9), layout="constrained")
+    left, right = fig.subfigures(1, 2, width_ratios=[1, 1.3])
+    axes = left.subplots(2, 2, sharex=True).ravel()
+    by_name = {row["number"]: row for row in rows}
+    for ax, (scene, names) in zip(axes, GROUPS.items()):
+        mine = [by_name[n] for n in names if n in by_name]
+        for k, row in enumerate(mine):
+            ratio = [row["ratio_to_paper"][f"{D:g}"] for D in diameters]
+            err = [row["ours"][f"{D:g}"]["error"] / row["paper"] for D in diameters]
+            ax.errorbar(np.array(diameters) + 0.0002 * (k - len(mine) / 2), ratio, yerr=err,
+                        marker="o", ms=4, capsize=2, lw=1, label=row["number"],
+                        color=f"C{k}")
+        ax.axhline(1.0, color="k", lw=1)
+        ax.set_xticks(diameters)
+        ax.set_ylabel("ours / the paper's")
+        best = groups[scene]["best_D"] if scene in groups else None
+        ax.set_title(f"{scene}" + (f": fits best at D = {best:g}" if best else ""), fontsize=10)
+        ax.legend(fontsize=7, loc="best")
+    for ax in axes[2:]:
+        ax.set_xlabel("disk diameter D [L] (the paper: 0.02 to 0.03)")
+    left.suptitle("Every number the paper reports, rebuilt at each D of its range\n"
+                  "(nothing else changed; bars: the error of our value)", fontsize=10)
+    ax_t = right.subplots()
     cells = [[row["number"], f"{row['paper']:g}"]
              + [f"{row['ours'][f'{D:g}']['value']:.3g} +- {row['ours'][f'{D:g}']['error']:.2g}"
                 for D in diameters] + [f"{row['best_D']:g}"] for row in rows]
