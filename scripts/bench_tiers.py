@@ -48,7 +48,6 @@ def profile(root: Path, runs: list[Path], figure_names: list[str]) -> dict:
     lines), the engine's start-up and shut-down (its wall time less the
     loop), the runner and Python around it (the job's time less the
     engine's); per figure its script; the sums, and the ten longest runs."""
-    import json
     rows = []
     for d in runs:
         record = json.loads((d / "done.json").read_text())

@@ -94,7 +94,8 @@ def run_target(text: str, settings: dict[str, str]) -> schema.Run:
 
 
 def figure_runs(fig: figures.Figure, variant: str, np_ranks: str | None) -> list[schema.Run]:
-    """The runs a figure rule reads (as the Snakefile names its inputs)."""
+    """The runs a figure rule reads (the Snakefile's inputs of a figure):
+    the variant's settings, with NP, which no figure name holds."""
     settings = figures.parse_variant(fig, variant)
     if np_ranks:
         settings["np"] = str(np_ranks)

@@ -191,22 +191,10 @@ def constant(deck: Path, name: str, engine: str | None = None) -> float:
 
 
 def commands(text: str) -> str:
-    """A deck's text as the engine executes it: comments (from a `#`
-    outside quotes to the end of the line) and blank lines removed, runs
-    of blanks made one."""
-    out = []
-    for line in text.splitlines():
-        quote, kept = None, []
-        for ch in line:
-            if quote is None and ch == "#":
-                break
-            if ch in "'\"":
-                quote = None if quote == ch else (ch if quote is None else quote)
-            kept.append(ch)
-        words = "".join(kept).split()
-        if words:
-            out.append(" ".join(words))
-    return "\n".join(out)
+    """A deck's text as the engine executes it: its logical lines
+    (`logical_lines`: continuations joined, comments and blank lines
+    removed), runs of blanks made one."""
+    return "\n".join(" ".join(command.split()) for _, command, _ in logical_lines(text))
 
 
 def digest(deck: Path, engine: str, values: dict | None = None) -> str:
