@@ -5,8 +5,11 @@
 # Make is the front door; Snakemake (workflow/Snakefile) runs every engine
 # run and figure underneath. Settings given on the command line
 # (`make fig6 D=0.02 HOLES="8 15" ENGINE=liggghts`) or in a study file
-# (STUDY=path.yaml) are handed to workflow/build.py, which checks them all
-# before anything runs.
+# (STUDY=path.yaml) are read by workflow/build.py from the MAKEFLAGS make
+# hands its recipes, and make's own variables below from the environment
+# (they are exported): no setting is ever pasted into a shell command, so
+# a value with spaces, quotes or semicolons is a value, checked like any
+# other, before anything runs.
 
 SHELL        := /bin/bash
 .DEFAULT_GOAL := help
@@ -16,10 +19,13 @@ SHELL        := /bin/bash
 RUNS     ?= runs#        where run directories go (one per run)
 FIGURES  ?= figures#     where figure PNG + JSON go
 EXECUTOR ?= local#       local | slurm (workflow/profiles/slurm)
-CORES    ?= all#         cores Snakemake may use at once
+CORES    ?= all#         cores Snakemake may use at once (all, or N >= 1)
 STUDY    ?=#             a study config file (YAML): settings for the target
-DRY_RUN  ?=#             1: list the jobs a target would run, run none
+DRY_RUN  ?=#             1: list the jobs a target would run, run none (0: run)
+OVERSUBSCRIBE ?=#        1: allow NP above this machine's cores
 PYTEST_ARGS ?=#          extra pytest arguments, e.g. -k contact
+TIER_ORDER ?= figures studies beverloo#  the tiers `make bench-tiers` times
+export RUNS FIGURES EXECUTOR CORES STUDY DRY_RUN OVERSUBSCRIBE TIER_ORDER RUN
 
 VENV    := .venv
 PY      := $(VENV)/bin/python
@@ -27,9 +33,7 @@ VENV_OK := $(VENV)/.installed
 LIGGGHTS_OK := /usr/bin/liggghts /usr/bin/mpirun.openmpi
 export MPLBACKEND := Agg
 
-BUILD = $(PY) -m workflow.build --set "$(MAKEOVERRIDES)" $(if $(STUDY),--study $(STUDY)) \
-  --runs $(RUNS) --figures $(FIGURES) --executor $(EXECUTOR) --cores $(CORES) \
-  $(if $(DRY_RUN),--dry-run)
+BUILD = $(PY) -m workflow.build --from-make
 
 FIGURE_TARGETS := contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging \
                   speed-accuracy stability-map beverloo silo-depth paper-table
@@ -58,47 +62,46 @@ help:
 	@echo "  make venv | liggghts | clean-runs"
 	@echo
 	@echo "Settings, for any figure or tier: any deck input by its name (D=0.02,"
-	@echo "overlap_tol=0.02, t_max=2, bed.seed=32452843) or ENGINE NP E G KT SIDE SEED"
+	@echo "overlap_tol=0.02, t_max=2, bed.seed=32452843) or ENGINE NP E E_T G KT SIDE SEED"
 	@echo "MU MU_WALL PD A OMEGA FLOOR H T_RUN T_MAX OVERLAP_TOL SPC, and a figure's own"
-	@echo "(HOLES, SEEDS, ...); STUDY=file.yaml gives them from a file. Other than the"
-	@echo "defaults, a figure T goes to $(FIGURES)/T/<settings>.png beside $(FIGURES)/T.png."
-	@echo "Make's own: RUNS=$(RUNS) FIGURES=$(FIGURES) EXECUTOR=$(EXECUTOR) CORES=$(CORES)"
-	@echo "DRY_RUN=1 PYTEST_ARGS=..."
+	@echo "(HOLES, SEEDS, ...); STUDY=file.yaml gives them from a file (the command"
+	@echo "line wins). Other than the defaults, a figure T goes to"
+	@echo "FIGURES/T/<settings>.png beside FIGURES/T.png."
+	@echo "Make's own: RUNS FIGURES EXECUTOR CORES STUDY DRY_RUN=1 OVERSUBSCRIBE=1"
+	@echo "PYTEST_ARGS TIER_ORDER"
 
 # ---- installation ------------------------------------------------------------
 venv: $(VENV_OK)
-$(VENV_OK): requirements.txt pyproject.toml scripts/lammps_mpi_preload.pth
+$(VENV_OK): requirements.txt pyproject.toml workflow/lammps_mpi_preload.pth
 	python3 -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -r requirements.txt
 	$(VENV)/bin/pip install --quiet --no-deps -e .
 	# `import lammps` needs the wheel's libmpi.so.12 loaded first
-	cp scripts/lammps_mpi_preload.pth \
+	cp workflow/lammps_mpi_preload.pth \
 	  "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/"
 	$(PY) -c 'import lammps; lammps.lammps(cmdargs=["-log","none","-screen","none"]).close()'
 	touch $@
 
 liggghts: $(LIGGGHTS_OK)
 $(LIGGGHTS_OK) &:
-	scripts/install_liggghts.sh
+	workflow/install_liggghts.sh
 
 # ---- the workflow: figures, tiers, runs ----------------------------------------
 $(FIGURE_TARGETS) $(TIERS): | $(VENV_OK) $(LIGGGHTS_OK)
 	$(BUILD) $(subst -,_,$@)
 
 run: | $(VENV_OK) $(LIGGGHTS_OK)
-	@test -n "$(RUN)" || { echo "make run: give RUN=SCENE/NAME, e.g. RUN=hopper/a~7" >&2; exit 2; }
-	$(BUILD) $(RUN)
+	$(BUILD) --run
 
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench: | $(VENV_OK) $(LIGGGHTS_OK)
-	$(PY) -m workflow.build bench --runs $(RUNS)/bench --figures $(FIGURES) --cores 1 \
+	$(BUILD) bench --runs-below bench --cores 1 \
 	  -- --forcerun settle silo chute bench_lj figure_bench
 
 # the tiers' wall times from an empty RUNS, in the order a fresh clone builds them
-TIER_ORDER ?= figures studies beverloo
 bench-tiers: | $(VENV_OK) $(LIGGGHTS_OK)
-	$(PY) -m scripts.bench_tiers $(FIGURES)/bench_tiers $(RUNS) $(TIER_ORDER)
+	$(PY) -m workflow.bench_tiers
 
 # ---- tests -------------------------------------------------------------------
 test: $(VENV_OK) $(LIGGGHTS_OK)
@@ -108,17 +111,21 @@ test-fast: $(VENV_OK)
 	$(PY) -m pytest -m "not engine" $(PYTEST_ARGS)
 
 test-cluster: $(VENV_OK) $(LIGGGHTS_OK)
-	scripts/test_cluster.sh
+	workflow/test_cluster.sh
 
 # ---- docs and notebooks --------------------------------------------------------
 docs: $(VENV_OK)
-	$(PY) -m scripts.docs
+	$(PY) -m workflow.docs
 
 # JupyterLab on the notebooks: jupytext's contents manager serves each .py
-# as a notebook (notebooks/jupytext.toml: saving writes the .py)
+# as a notebook (notebooks/jupytext.toml: saving writes the .py); as root
+# (the README's setup) Jupyter must be told so
 lab: $(VENV_OK)
 	cd notebooks && ../$(VENV)/bin/jupyter lab --ip 127.0.0.1 \
-	  --ServerApp.contents_manager_class=jupytext.TextFileContentsManager
+	  --ServerApp.contents_manager_class=jupytext.TextFileContentsManager \
+	  $$( [ "$$(id -u)" = 0 ] && echo --allow-root )
 
-clean-runs:
-	rm -rf $(RUNS)
+# removes RUNS only if the workflow made it (its marker file) and it lies
+# inside this checkout, never the checkout itself nor figures/, decks/, ...
+clean-runs: $(VENV_OK)
+	$(PY) -m workflow.clean

@@ -425,3 +425,103 @@ def run_summary(run: SiloRun, t_skip: float, n_blocks: int = 10,
         "peak_overlap_disk_disk_over_D": float(run.overlap["disk_disk"].max() / D),
         "peak_overlap_disk_wall_over_D": float(run.overlap["disk_wall"].max() / D),
     }
+
+
+# ---- the runs of one hole, and the law over the holes ---------------------------
+SKIP_SCALE = 3.0    # the steady window starts SKIP_SCALE sqrt(A/g) after the opening
+N_BLOCKS = 10
+
+
+def bulk_number_density(run: SiloRun, t0: float) -> float:
+    """Number density [1/L^2] of the bed between 40% and 70% of its height,
+    in the middle half of the silo's width, over the frames after t0."""
+    from .trajectory import read_dump
+    traj = read_dump(run.path / "traj.dump")
+    D, L, top = run.model["D"], run.scene["L"], run.scene["y_top"]
+    R = 0.5 * D
+    t = traj.steps * run.model["dt"]
+    frames = np.flatnonzero(t >= t0) if np.any(t >= t0) else [traj.n_frames - 1]
+    phi = [packing_fraction_in_box(traj.pos[k][traj.types[k] == 1], R,
+                                   0.25 * L, 0.75 * L, 0.4 * top, 0.7 * top)
+           for k in frames]
+    return float(np.mean(phi) / (np.pi * R ** 2))
+
+
+def t_skip(run: SiloRun, scale: float = SKIP_SCALE) -> float:
+    """Start of the steady window [T]: scale sqrt(A/g), at most t_end/2
+    (the flow out of the fresh crystalline bed settled within about
+    sqrt(A/g) in small silos, a = 8-16 D)."""
+    A = run.a * run.model["D"]
+    return float(min(scale * np.sqrt(A / run.model["g"]), 0.5 * run.t_end))
+
+
+def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
+    """One hole: rates pooled over its runs (seeds), profiles averaged, the
+    bulk density, the peak overlaps [D]; each run's window halves and
+    blocking curve, to judge that it was steady."""
+    skips = [t_skip(r, scale) for r in runs]
+    rows = [run_summary(r, t0, N_BLOCKS) for r, t0 in zip(runs, skips)]
+    pooled = pooled_flow_rate([r.exits.t for r in runs],
+                              [(t0, r.t_end) for r, t0 in zip(runs, skips)], N_BLOCKS)
+    m = runs[0].model["m"]
+    nb = [bulk_number_density(r, t0) for r, t0 in zip(runs, skips)]
+    v = np.array([row["v_profile_over_sqrt_gA"] for row in rows])
+    ve = np.array([row["v_profile_over_sqrt_gA_err"] for row in rows])
+    v0 = np.array([row["v0"] for row in rows])
+    v0e = np.array([row["v0_err"] for row in rows])
+    return {
+        "a_over_D": runs[0].a, "N": [r.N for r in runs], "n_runs": len(runs),
+        "width_over_D": float(runs[0].scene["width"]),
+        "seeds": [int(r.scene["seed"]) for r in runs],
+        "W": pooled["W"], "W_err": pooled["W_err"],
+        "W_err_over_runs": pooled["W_err_over_runs"], "W_runs": pooled["W_runs"],
+        "W_mass": m * pooled["W"], "W_mass_err": m * pooled["W_err"],
+        "n_exits": pooled["n_exits"], "steady_duration": pooled["duration"],
+        "halves": [row["halves"] for row in rows],
+        "blocking": [blocking_curve(r.exits.t, t0, r.t_end) for r, t0 in zip(runs, skips)],
+        "n_b": float(np.mean(nb)),
+        "phi_b": float(np.mean(nb) * np.pi * (0.5 * runs[0].model["D"]) ** 2),
+        "xi": rows[0]["xi"],
+        "v_profile_over_sqrt_gA": np.nanmean(v, axis=0),
+        "v_profile_over_sqrt_gA_err": np.sqrt(np.nansum(ve ** 2, axis=0)) / len(rows),
+        "phi_profile": np.mean([row["phi_profile"] for row in rows], axis=0),
+        "flux_profile": np.mean([row["flux_profile"] for row in rows], axis=0),
+        "v0": float(np.mean(v0)), "v0_err": float(np.sqrt(np.sum(v0e ** 2)) / len(v0)),
+        "v0_over_sqrt_gA": float(np.mean([row["v0_over_sqrt_gA"] for row in rows])),
+        "exit_speed_over_sqrt_gA": float(np.mean([row["exit_speed_over_sqrt_gA"]
+                                                  for row in rows])),
+        "W_from_profiles": float(np.mean([row["W_from_profiles"] for row in rows])),
+        "peak_overlap_disk_disk_over_D": max(row["peak_overlap_disk_disk_over_D"]
+                                             for row in rows),
+        "peak_overlap_disk_wall_over_D": max(row["peak_overlap_disk_wall_over_D"]
+                                             for row in rows),
+        "t_skip": [row["t_skip"] for row in rows], "t_end": [row["t_end"] for row in rows],
+    }
+
+
+def fit_or_none(a, W, W_err, n_b, g, D, exponent):
+    """fit_beverloo, or None (with the reason in `skipped`) when it cannot
+    be fitted (too few holes, no convergence)."""
+    try:
+        return fit_beverloo(a, W, W_err, n_b, g, D, exponent=exponent)
+    except (ValueError, RuntimeError):
+        return None
+
+
+def law(holes: list[dict], g: float, D: float) -> dict:
+    """The Beverloo law over the holes' summaries: one bulk density (the
+    mean over the holes: it differs between holes by less than its
+    scatter), the fits with the exponent free and at 3/2, the linearised
+    form, and v0 ~ A^beta."""
+    a = np.array([h["a_over_D"] for h in holes])
+    W = np.array([h["W"] for h in holes])
+    W_err = np.array([h["W_err"] for h in holes])
+    n_b = float(np.mean([h["n_b"] for h in holes]))
+    v0 = np.array([h["v0"] for h in holes])
+    v0_err = np.array([h["v0_err"] for h in holes])
+    return {"a": a, "W": W, "W_err": W_err, "n_b": n_b, "v0": v0, "v0_err": v0_err,
+            "free": fit_or_none(a, W, W_err, n_b, g, D, None),
+            "fixed": fit_or_none(a, W, W_err, n_b, g, D, 1.5),
+            "linearised": linearised(a, W, W_err, n_b, g, D) if len(a) >= 2 else None,
+            "velocity_scaling": (power_law_fit(a * D, v0, v0_err)
+                                 if len(a) >= 3 and np.all(np.isfinite(v0)) else None)}

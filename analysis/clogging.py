@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from . import trajectory
-
-T_MAX, EMPTIED, JAMMED, N_STOP = 0, 1, 2, 3
+from .hopper import JAMMED
 
 
 @dataclass(frozen=True)
@@ -81,3 +80,43 @@ def survival(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     finding for silo avalanches, is a straight line on a log scale."""
     s = np.sort(np.asarray(sizes))
     return s, 1.0 - np.arange(len(s)) / len(s)
+
+
+def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
+    """Per friction and hole ({(mu, a): [Outcome]}): the probability of a
+    jam before n_limit disks are out, its Wilson interval at z, the members
+    and the mean disks out before a jam. Rows by mu, columns by a."""
+    mus = sorted({mu for mu, _ in ensembles})
+    holes = sorted({a for _, a in ensembles})
+    data = {"a_over_D": holes, "mu": mus, "n_limit": n_limit, "jam_probability": [],
+            "jam_probability_interval": [], "n_seeds": [], "mean_disks_out_before_jam": []}
+    for mu in mus:
+        p, interval, n, out = [], [], [], []
+        for a in holes:
+            members = ensembles.get((mu, a), [])
+            jam = jammed_before(members, n_limit)
+            p.append(float(jam.mean()) if len(jam) else np.nan)
+            interval.append(wilson_interval(int(jam.sum()), len(jam), z))
+            n.append(len(jam))
+            out.append(float(np.mean([r.n_out for r, j in zip(members, jam) if j]))
+                       if jam.any() else None)
+        data["jam_probability"].append(np.array(p))
+        data["jam_probability_interval"].append(np.array(interval))
+        data["n_seeds"].append(n)
+        data["mean_disks_out_before_jam"].append(out)
+    return data
+
+
+def avalanche_table(outcomes: list[Outcome]) -> dict:
+    """The avalanches of tapped runs, pooled: every size, each run's jams,
+    and the mean size with its standard error (when there are two or more)."""
+    sizes, per_run = [], []
+    for outcome in outcomes:
+        s = avalanche_sizes(outcome)
+        sizes.extend(s.tolist())
+        per_run.append({"jams": list(outcome.jams), "n_out": outcome.n_out,
+                        "jammed_at_end": outcome.jammed, "avalanche_sizes": s})
+    out = {"avalanche_sizes": sizes, "stir_runs": per_run}
+    if len(sizes) >= 2:
+        out["mean_avalanche"], out["mean_avalanche_err"] = mean_size(sizes)
+    return out

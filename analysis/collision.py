@@ -90,3 +90,31 @@ def measure(traj: Trajectory, kind: str, copies: int, dt: float) -> list[Collisi
             peak_overlap=float(overlap.max()),
             speed=float(vn0)))
     return out
+
+
+def run_summary(rundir) -> dict:
+    """One decks/collision.in run of K copies: the engine, kind, speed,
+    steps per contact and dt/tc, the restitution asked and its mean and
+    range over the contact phases, contact time and peak overlap against
+    the spring-dashpot theory (analysis.contact), the largest overlap [D]."""
+    from . import contact, trajectory
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    var = record["inputs"]
+    kind, copies = var["kind"], int(var["copies"])
+    hits = measure(traj, kind, copies, model["dt"])
+    m_eff = model["m"] / 2 if kind == "pair" else model["m"]
+    v = float(var["v"])
+    e = np.array([h.e for h in hits])
+    tc_theory = contact.contact_time(model["kn"], m_eff, model["e"])
+    return {
+        "engine": record["engine"], "engine_version": record["engine_version"],
+        "kind": kind, "v": v, "steps_per_contact": float(var["steps_per_contact"]),
+        "dt_over_tc": model["dt"] / tc_theory, "e_target": model["e"],
+        "e_mean": e.mean(), "e_min": e.min(), "e_max": e.max(),
+        "contact_time_over_theory": np.mean([h.contact_time for h in hits]) / tc_theory,
+        "peak_overlap_over_theory": np.mean([h.peak_overlap for h in hits])
+        / contact.peak_overlap(v, model["kn"], m_eff, model["e"]),
+        "peak_overlap_over_D": max(h.peak_overlap for h in hits) / model["D"],
+        "max_dt_over_tc": model["max_dt_over_tc"],
+    }

@@ -21,6 +21,8 @@ from .trajectory import Trajectory, DataError, read_text_dump
 
 IN_PLAY = 1  # the type of a disk in play
 PARKED = 2  # the type of a disk taken out of play
+# HOPPER RESULT "ended" codes (decks/common/discharge.in)
+T_MAX, EMPTIED, JAMMED, N_STOP = 0, 1, 2, 3
 
 
 @dataclass(frozen=True)
@@ -156,8 +158,10 @@ def find_stages(exits: Exits, window: int = 25, rate_bin: float = 0.05,
     """
     n = len(exits)
     if n < 4 * window:
-        raise ValueError(f"{n} exits are too few to find stages "
-                         f"(need {4 * window})")
+        raise DataError(f"{n} disks left through the hole, too few to find the stages "
+                        f"of a discharge (at least {4 * window}): the hole jammed or the "
+                        "run ended early; a wider hole, a longer t_max or no friction "
+                        "lets more out")
     v = exits.speed
     plateau_v = float(np.median(v[n // 4: 3 * n // 4]))
     mean = running_mean(v, window)
@@ -303,7 +307,10 @@ def steady_summary(run: HopperRun, window: int = 25) -> dict:
     its standard error, v / sqrt(g a), rate, and the slope of v against
     sqrt(fill height) in the steady stage (with Torricelli's sqrt(2 g))."""
     g, D = run.model["g"], run.model["D"]
-    stages = find_stages(run.exits, window=window)
+    try:
+        stages = find_stages(run.exits, window=window)
+    except DataError as err:
+        raise DataError(f"{run.path}: {err}") from None
     stats = stage_statistics(run.exits, stages)
     steady = stats[1]
     h = np.interp(run.exits.t, run.t, run.fill_heights)
@@ -321,3 +328,55 @@ def steady_summary(run: HopperRun, window: int = 25) -> dict:
         "stages": stats, "t1": stages.t1, "t2": stages.t2,
         "n_out": len(run.exits), "N": run.traj.n_atoms,
     }
+
+
+DEPTH_BINS = 8
+
+
+def depth_curve(run: HopperRun, n_bins: int = DEPTH_BINS) -> dict:
+    """Steady-stage exit velocity binned by fill height, normalised by the
+    initial fill height h0 and Torricelli's sqrt(2 g h0), and the exponent of
+    v ~ h^b fitted on log axes; t_half: the median exit time [T]."""
+    summary = steady_summary(run)
+    heights = run.fill_heights
+    h0 = heights[0]
+    v0 = np.sqrt(2 * run.model["g"] * h0)
+    h = np.interp(run.exits.t, run.t, heights)
+    sel = (run.exits.t >= summary["t1"]) & (run.exits.t < summary["t2"]) & (h > 0)
+    bins = [b for b in np.array_split(np.argsort(h[sel]), n_bins) if len(b)]
+    if len(bins) < 3:
+        raise DataError(f"{run.path}: {int(sel.sum())} exits in the steady stage, too few "
+                        "to bin by fill height: the hole jammed or the run was cut short")
+    hb = np.array([h[sel][b].mean() for b in bins]) / h0
+    vb = np.array([run.exits.speed[sel][b].mean() for b in bins]) / v0
+    eb = np.array([run.exits.speed[sel][b].std() / np.sqrt(len(b)) for b in bins]) / v0
+    exponent, cov = np.polyfit(np.log(hb), np.log(vb), 1, cov=True)
+    t_half = float(np.median(run.exits.t))
+    return {"h_over_h0": hb, "v_over_torricelli0": vb, "v_err": eb,
+            "exponent": float(exponent[0]), "exponent_err": float(np.sqrt(cov[0, 0])),
+            "h0": h0, "v0": v0, "t_half": t_half, "summary": summary}
+
+
+def depth_bins(run: HopperRun, row: dict, n_bins: int = DEPTH_BINS) -> dict:
+    """The steady stage's exits (row: steady_summary) in n_bins bins of
+    fill height: sqrt(h) [sqrt(L)], mean exit speed and its standard error
+    [L/T] per bin."""
+    ex = run.exits
+    h = np.interp(ex.t, run.t, run.fill_heights)
+    sel = (ex.t >= row["t1"]) & (ex.t < row["t2"])
+    bins = np.array_split(np.argsort(h[sel]), n_bins)
+    return {"sqrt_h": [np.sqrt(h[sel][b]).mean() for b in bins if len(b)],
+            "v": [ex.speed[sel][b].mean() for b in bins if len(b)],
+            "v_err": [ex.speed[sel][b].std() / np.sqrt(len(b)) for b in bins if len(b)]}
+
+
+def above_hole_series(run: HopperRun) -> dict:
+    """The region above the hole (HopperRun.above_hole) frame by frame:
+    the fraction of disks out, density / n_c, kT and alpha = m g D / kT."""
+    from .structure import close_packing_density
+    state = run.above_hole()
+    nc = close_packing_density(run.model["D"])
+    temp = np.array([s["T"] for s in state])
+    return {"fraction_out": run.out / run.traj.n_atoms,
+            "density_over_nc": np.array([s["density"] for s in state]) / nc,
+            "T": temp, "alpha": run.model["g"] * run.model["D"] / temp, "a_over_D": run.a}

@@ -70,3 +70,42 @@ def bed_summary(pos: np.ndarray, radius: np.ndarray, D: float, L: float) -> dict
         "crystalline_fraction": float(np.mean(structure.crystalline(pos, D, psi6))),
     }
 
+
+
+def load(rundir: str | Path) -> dict:
+    """A settling run (decks/settle.in): its record, trajectory, contact
+    model, scene parameters, result line, energy and overlap tables, and
+    the paper's observables of its last frame (`final`, bed_summary)."""
+    from . import contact, trajectory
+    rundir = Path(rundir)
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    scene = trajectory.read_printed(rundir, "SETTLE PARAMETERS")
+    result = trajectory.read_printed(rundir, "SETTLE RESULT")
+    energy = read_columns(rundir / "energy.txt", 3)
+    overlap = read_columns(rundir / "overlap.txt", 3)
+    D, L = model["D"], scene["L"]
+    final = bed_summary(traj.pos[-1], traj.radius[-1], D, L)
+    return dict(record=record, traj=traj, model=model, scene=scene,
+                result=result, energy=energy, overlap=overlap, final=final,
+                D=D, L=L)
+
+
+def statistics(case: dict) -> dict:
+    """The numbers a settled bed is judged by (load's `final`), its peak
+    overlaps [D], its layers and its energy series."""
+    f, D, L = case["final"], case["D"], case["L"]
+    return {k: f[k] for k in ("bottom_density_over_nc",
+                              "bottom_density_full_width_over_nc",
+                              "ordered_layers", "filled_layers",
+                              "top_height_over_L", "mean_order",
+                              "crystalline_fraction")} | {
+        "peak_overlap_disk_disk_over_D": case["overlap"][:, 1].max() / D,
+        "peak_overlap_disk_wall_over_D": case["overlap"][:, 2].max() / D,
+        "layer_y_over_L": f["layers"].y / L,
+        "layer_density_over_nc": f["layers"].density,
+        "layer_order": f["layers"].order,
+        "layer_crystalline_fraction": f["layers"].crystalline,
+        "energy_t": case["energy"][:, 0],
+        "energy_ke_per_disk": case["energy"][:, 1],
+    }

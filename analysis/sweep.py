@@ -1,10 +1,8 @@
 """Speed against accuracy of the soft contact model, and where it breaks.
 
-Pure functions on numbers and arrays, used by scripts/speed_accuracy.py and
-scripts/stability_map.py:
+Pure functions on numbers and arrays, used by analysis.speed_accuracy and
+analysis.stability:
 
-- the contact model's derivation (decks/common/contact_model.in) redone in
-  Python, to lay out a sweep before anything runs;
 - the stiff (hard-disk) limit of an observable: a weighted straight-line fit
   against the softness s (the overlap at the scene's vmax, in D), the
   intercept at s = 0 and its standard error;
@@ -18,60 +16,11 @@ Units: reduced (L = m = kT = 1), lengths in L unless said "in D".
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from .contact import contact_time
 
-# the contact model's defaults (decks/common/contact_model.in); a scene's
-# deck may set its own before it includes the model (deck_defaults)
-DEFAULT_OVERLAP_TOL = 0.01
-DEFAULT_STEPS_PER_CONTACT = 20
-MAX_DT_OVER_TC = 0.1
 VERLET_LIMIT = 2.0 / math.pi  # dt = 2/w0 = (2/pi) tc (e -> 1): Verlet's bound
-
-
-# ---- the contact model, as the deck derives it ------------------------------
-def deck_defaults(deck: Path) -> tuple[float, float]:
-    """(overlap_tol, steps_per_contact) a deck runs with when neither is
-    given with -var: its own `variable NAME index VALUE` line if it has one
-    (the first definition of an index variable wins), else the contact
-    model's."""
-    found = {}
-    for line in Path(deck).read_text().splitlines():
-        words = line.split("#", 1)[0].split()
-        if len(words) == 4 and words[0] == "variable" and words[2] == "index" \
-                and words[1] in ("overlap_tol", "steps_per_contact"):
-            found.setdefault(words[1], float(words[3]))
-    return (found.get("overlap_tol", DEFAULT_OVERLAP_TOL),
-            found.get("steps_per_contact", DEFAULT_STEPS_PER_CONTACT))
-
-
-def derived_kn(vmax: float, overlap_tol: float, D: float, m: float = 1.0,
-               load_layers: float = 0.0, g: float = 0.0) -> float:
-    """kn = max(m (vmax/delta)^2, load_layers m g / delta), delta = tol D."""
-    delta = overlap_tol * D
-    return max(m * (vmax / delta) ** 2, load_layers * m * g / delta)
-
-
-def time_step(kn: float, steps_per_contact: float, e: float,
-              m: float = 1.0) -> float:
-    """dt = tc_dd / steps_per_contact, tc_dd with m_eff = m/2."""
-    return contact_time(kn, 0.5 * m, e) / steps_per_contact
-
-
-def impact_overlap_over_tol(kn: float, vmax: float, overlap_tol: float,
-                            D: float, m: float = 1.0) -> float:
-    """The deck's impact overlap vmax sqrt(m/kn) over overlap_tol*D: the
-    guard refuses > 1."""
-    return vmax * math.sqrt(m / kn) / (overlap_tol * D)
-
-
-def load_overlap_over_tol(kn: float, load_layers: float, g: float,
-                          overlap_tol: float, D: float, m: float = 1.0) -> float:
-    """The deck's static overlap load_layers m g / kn over overlap_tol*D."""
-    return load_layers * m * g / kn / (overlap_tol * D)
 
 
 # ---- the stiff limit and errors ---------------------------------------------

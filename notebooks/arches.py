@@ -30,11 +30,14 @@ from workflow import figures
 from analysis import arches, hopper
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+# the runs of the default build (make docs passes its RUNS)
+RUNS = Path(os.environ.get("RUNS") or REPO / "runs")
+RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
 rundir = Path(os.environ.get(
-    "ARCH_RUN", figures.default_run("fig4", 0).path(REPO / "runs")))
+    "ARCH_RUN", figures.role_run("fig4", "arch").path(RUNS)))
 run = hopper.load(rundir)
 D = run.model["D"]
 lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]

@@ -34,11 +34,14 @@ from workflow import figures
 from analysis import hopper, structure, surface
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+# the runs of the default build (make docs passes its RUNS)
+RUNS = Path(os.environ.get("RUNS") or REPO / "runs")
+RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", figures.default_run("fig3", 0).path(REPO / "runs")))
+    "HOPPER_RUN", figures.role_run("fig3", "lattice").path(RUNS)))
 run = hopper.load(rundir)
 D, L, g = run.model["D"], run.scene["L"], run.model["g"]
 print(f"hole {run.a:g} D, mu = {run.model['mu']:g}, {len(run.exits)} of "

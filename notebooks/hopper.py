@@ -35,11 +35,14 @@ from workflow import figures
 from analysis import hopper, structure
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+# the runs of the default build (make docs passes its RUNS)
+RUNS = Path(os.environ.get("RUNS") or REPO / "runs")
+RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", figures.default_run("fig5", 0).path(REPO / "runs")))
+    "HOPPER_RUN", figures.role_run("fig5", "discharge").path(RUNS)))
 
 # %% [markdown]
 # ## Loading checks conservation

@@ -34,13 +34,16 @@ from workflow import figures
 from analysis import contact, settling, structure, trajectory
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+# the runs of the default build (make docs passes its RUNS)
+RUNS = Path(os.environ.get("RUNS") or REPO / "runs")
+RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
 settled_dir = Path(os.environ.get(
-    "SETTLED_RUN", figures.default_run("settle", 0).path(REPO / "runs")))
+    "SETTLED_RUN", figures.role_run("settle", "settled").path(RUNS)))
 elastic_dir = Path(os.environ.get(
-    "ELASTIC_RUN", figures.default_run("settle", 1).path(REPO / "runs")))
+    "ELASTIC_RUN", figures.role_run("settle", "elastic").path(RUNS)))
 
 # %% [markdown]
 # ## The run and its contact model

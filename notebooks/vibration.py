@@ -30,10 +30,13 @@ from workflow import figures
 from analysis import vibration
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
+# the runs of the default build (make docs passes its RUNS)
+RUNS = Path(os.environ.get("RUNS") or REPO / "runs")
+RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
-rundir = Path(os.environ.get("VIBRATE_RUN", figures.default_run("fig7", 0).path(REPO / "runs")))
+rundir = Path(os.environ.get("VIBRATE_RUN", figures.role_run("fig7", "stationary/3000/0.1").path(RUNS)))
 s, traj, model, scene = vibration.load(rundir)
 D, L, H = model["D"], scene["L"], scene["H"]
 print(f"{scene['floor']} floor: A = {scene['A_D']:g} D, omega = {scene['omega']:g}, "

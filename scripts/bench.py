@@ -2,21 +2,12 @@
 ranks, against LAMMPS's own benchmarks as published and this machine.
 
     make bench   (python -m workflow.build bench, one run at a time, rerun)
-    python -m scripts.bench FIGURES/bench RUNDIR...
 
-The runs (plan), every one remade by `make bench` and run alone:
-  - the settling run decks/settle.in (900 disks, the deck's defaults) on
-    LAMMPS gran/hooke (the frictionless default), LAMMPS pair granular with
-    the same frictionless contact (lammps_pair granular) and LIGGGHTS
-    hooke/stiffness, each on 1 and 2 ranks;
-  - the constant-head silo decks/silo.in at the size of `make beverloo`
-    (20 000 disks, 80 D wide, a = 10 D, SILO) on LAMMPS (comm_style tiled,
-    rcb) and LIGGGHTS (a static split along y), on 1 and 2 ranks;
-  - decks/chute.in, LAMMPS's bench/in.chute (32 000 spheres, its contact
-    model, time step and neighbour settings) from a flowing state made once
-    by the deck's own start (CHUTE_STATE; not remade), on 1 and 2 ranks;
-  - decks/bench_lj.in, LAMMPS's bench/in.lj, the machine's calibration, on
-    1 and 2 ranks.
+Roles (workflow/plans/bench.py): `LABEL/NP`, every configuration on 1 and 2
+ranks: the settling run (LAMMPS gran/hooke, LAMMPS pair granular with the
+same frictionless contact, LIGGGHTS hooke/stiffness), the constant-head
+silo at the size of `make beverloo`, LAMMPS's bench/in.chute from a flowing
+state, and bench/in.lj (the machine's calibration).
 The figure: atom-steps per second from the engines' own "Loop time" lines
 (start-up left out; for the chute only its timed run), each scene as a
 ratio to the chute of the same bench, the chute and lj as ratios to their
@@ -34,17 +25,7 @@ import matplotlib.pyplot as plt
 
 from analysis import cost, trajectory
 from scripts import figio
-from scripts import run as runner
-from workflow.figures import ALL_PINNED, Figure, Plan
 
-RANKS = (1, 2)
-# one `make beverloo` silo, run for a short while: the pile starts draining
-# at t = 0, so every step is a production step
-SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "steps_per_contact": 10}
-# the chute's flowing state: its own lattice start flowed for 10 T
-CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
-CHUTE = {"settle_steps": 200, "steps": 1000}
-LJ = {"steps": 500}
 # LAMMPS's published 1-rank logs of the two benchmarks (lammps/lammps
 # bench/log.15Jul25.chute.fixed.g++.1 and log.15Jul25.lj.fixed.g++.1)
 PUBLISHED = {
@@ -53,35 +34,7 @@ PUBLISHED = {
     "bench_lj": {"log": "bench/log.15Jul25.lj.fixed.g++.1", "atom_steps_per_second": 3.752e6,
                  "neighbours_per_atom": 37.588531, "neighbour_builds_per_100_steps": 5},
 }
-CONFIGURATIONS = (   # (scene, label, inputs)
-    ("settle", "LAMMPS gran/hooke", {}),
-    ("settle", "LAMMPS granular (frictionless hooke)", {"lammps_pair": "granular"}),
-    ("settle", "LIGGGHTS hooke/stiffness", {"engine": "liggghts"}),
-    ("silo", "LAMMPS silo (tiled, rcb)", SILO),
-    ("silo", "LIGGGHTS silo (static split)", {**SILO, "engine": "liggghts"}),
-    ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}),
-    ("bench_lj", "LAMMPS lj (calibration)", LJ),
-)
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
-
-
-def plan(settings: dict) -> list[Plan]:
-    # every setting, NP too, leaves the benchmark alone
-    return [Plan(scene, {**inputs, "np": n}, ALL_PINNED | {"np"})
-            for scene, _, inputs in CONFIGURATIONS for n in RANKS]
-
-
-FIGURE = Figure("bench", "bench", plan,
-                description="atom-steps per second of the scenes, LAMMPS's chute and lj")
-
-
-def label_of(scene: str, inputs: dict) -> str:
-    engine = inputs.get("engine", "lammps")
-    for sc, label, conf in CONFIGURATIONS:
-        if sc == scene and conf.get("engine", "lammps") == engine and \
-                conf.get("lammps_pair", "auto") == inputs.get("lammps_pair", "auto"):
-            return label
-    return f"{scene} {engine}"
 
 
 def breakdown(rundir: Path) -> dict | None:
@@ -91,7 +44,7 @@ def breakdown(rundir: Path) -> dict | None:
     lines and has no Modify line (its fixes are in Other). None when the
     run printed no table (the silo's re-feed loop runs with `pre no post
     no`): no breakdown, rather than one of zeros."""
-    text = (Path(rundir) / runner.SCREEN).read_text(errors="replace")
+    text = (Path(rundir) / "screen.log").read_text(errors="replace")
     out = {k: 0.0 for k in SECTIONS}
     found = False
     for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)\s*\|"
@@ -107,24 +60,24 @@ def breakdown(rundir: Path) -> dict | None:
 
 def neighbours(rundir: Path) -> dict:
     """Neighbours per atom and list builds of the last run command."""
-    text = (Path(rundir) / runner.SCREEN).read_text(errors="replace")
+    text = (Path(rundir) / "screen.log").read_text(errors="replace")
     per_atom = re.findall(r"Ave neighs/atom = ([\d.eE+-]+)", text)
     builds = re.findall(r"Neighbor list builds = (\d+)", text)
     return {"neighbours_per_atom": float(per_atom[-1]) if per_atom else None,
             "neighbour_builds": int(builds[-1]) if builds else None}
 
 
-def measure(rundir: Path) -> dict:
+def measure(rundir: Path, label: str) -> dict:
     record = trajectory.read_run(rundir)
-    params = trajectory.read_json(Path(rundir) / runner.PARAMS)
+    params = trajectory.read_json(Path(rundir) / "params.json")
     loops = cost.loop_lines(rundir)
     if params["scene"] in ("chute", "bench_lj"):
         loops = loops[-1:]          # the timed run alone
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
     atom_steps = sum(n * a for _, n, a in loops)
-    return {"configuration": f"{params['scene']}/{label_of(params['scene'], params['given'])}",
-            "label": label_of(params["scene"], params["given"]),
+    return {"configuration": f"{params['scene']}/{label}",
+            "label": label,
             "scene": params["scene"], "engine": record["engine"],
             "engine_version": record["engine_version"], "np": record["np"],
             "atoms": round(atom_steps / steps), "steps": steps,
@@ -134,8 +87,8 @@ def measure(rundir: Path) -> dict:
             "run": params["name"]}
 
 
-def main(stem: str, rundirs: list[str]) -> None:
-    rows = [measure(Path(d)) for d in dict.fromkeys(rundirs)]
+def main(stem: str, runs: dict, facts: dict) -> None:
+    rows = [measure(d, role.rsplit("/", 1)[0]) for role, d in runs.items()]
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
     for r in rows:
         r["over_chute_same_ranks"] = r["atom_steps_per_second"] / chute[r["np"]] \
@@ -143,10 +96,10 @@ def main(stem: str, rundirs: list[str]) -> None:
         pub = PUBLISHED.get(r["scene"])
         if pub and r["np"] == 1:
             r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
-    report(stem, rows)
+    report(stem, rows, facts)
 
 
-def report(stem: str, rows: list[dict]) -> None:
+def report(stem: str, rows: list[dict], facts: dict) -> None:
     print(f"{'configuration':52s} {'ranks':>5s} {'loop s':>8s} {'steps':>9s} "
           f"{'atom-steps/s':>13s} {'/ chute':>8s} {'neigh/atom':>10s}")
     for scene in dict.fromkeys(r["scene"] for r in rows):
@@ -168,7 +121,7 @@ def report(stem: str, rows: list[dict]) -> None:
                   f"{r['over_published_1_rank']:.2f} of the published "
                   f"{pub['atom_steps_per_second']:.4g} ({pub['log']}); neighbours per atom "
                   f"{r['neighbours_per_atom']:.3g} (published {pub['neighbours_per_atom']:.3g})")
-    plot(stem, rows)
+    plot(stem, rows, facts)
 
 
 def speed_ups(rows: list[dict]) -> dict:
@@ -177,7 +130,7 @@ def speed_ups(rows: list[dict]) -> dict:
     return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
 
 
-def plot(stem: str, rows: list[dict]) -> None:
+def plot(stem: str, rows: list[dict], facts: dict) -> None:
     """Bars in run order, the settling configurations then the chute after a
     gap; one colour per configuration, 2 ranks hatched."""
     fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
@@ -213,11 +166,10 @@ def plot(stem: str, rows: list[dict]) -> None:
                  "bench_lj": f"LAMMPS lj, {atoms} atoms (3D)"}.get(scene, scene)
         ax.text(sum(xs) / len(xs), 1.01, label, ha="center", va="bottom",
                 fontsize=9, transform=ax.get_xaxis_transform())
-    figio.save(fig, stem, {"cores": os.cpu_count(), "silo": SILO, "chute": CHUTE,
-                           "chute_state": CHUTE_STATE, "lj": LJ, "published": PUBLISHED,
+    figio.save(fig, stem, {"cores": os.cpu_count(), **facts, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
                            "engines": figio.engines(rows), "runs": rows})
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "bench")

@@ -1,9 +1,8 @@
 """Figure `fig1` (paper fig 1): a fluid drains like Torricelli, grains do not.
 
-    python -m scripts.fig1 FIGURES/fig1 GRANULAR_RUN FLUID_RUN
-
-GRANULAR_RUN is a decks/hopper.in run, FLUID_RUN a decks/fluid_hopper.in run
-(a Lennard-Jones liquid in a box of the same shape). Panels: (a) exit
+Roles (workflow/plans/fig1.py): `granular`, a decks/hopper.in run; `fluid`,
+a decks/fluid_hopper.in run (a Lennard-Jones liquid in a box of the same
+shape). Panels: (a) exit
 velocity against time, each in units of Torricelli's sqrt(2 g h0) at the
 initial fill height h0 and of the time that takes to empty half the box;
 (b) exit velocity against fill height, both normalised, on log axes, with
@@ -18,44 +17,11 @@ import numpy as np
 
 from analysis import hopper
 from scripts import figio
-from workflow.figures import ALL_PINNED, Figure, Plan
 
 
-def plan(settings: dict) -> list[Plan]:
-    """The 10 D discharge of fig 5, and the Lennard-Jones liquid (its own
-    units and engine: no setting of the disks applies to it)."""
-    return [Plan("hopper", {"a": 10}), Plan("fluid", {}, ALL_PINNED)]
-
-
-FIGURE = Figure("fig1", "paper", plan,
-                description="a Lennard-Jones liquid drains like Torricelli, grains do not")
-
-N_BINS = 8
-
-
-def depth_curve(run: hopper.HopperRun) -> dict:
-    """Steady-stage exit velocity binned by fill height, normalised."""
-    summary = hopper.steady_summary(run)
-    heights = run.fill_heights
-    h0 = heights[0]
-    v0 = np.sqrt(2 * run.model["g"] * h0)
-    h = np.interp(run.exits.t, run.t, heights)
-    sel = (run.exits.t >= summary["t1"]) & (run.exits.t < summary["t2"]) & (h > 0)
-    bins = [b for b in np.array_split(np.argsort(h[sel]), N_BINS) if len(b)]
-    hb = np.array([h[sel][b].mean() for b in bins]) / h0
-    vb = np.array([run.exits.speed[sel][b].mean() for b in bins]) / v0
-    eb = np.array([run.exits.speed[sel][b].std() / np.sqrt(len(b)) for b in bins]) / v0
-    exponent, cov = np.polyfit(np.log(hb), np.log(vb), 1, cov=True)
-    t_half = float(np.median(run.exits.t))
-    return {"h_over_h0": hb, "v_over_torricelli0": vb, "v_err": eb,
-            "exponent": float(exponent[0]), "exponent_err": float(np.sqrt(cov[0, 0])),
-            "h0": h0, "v0": v0, "t_half": t_half, "summary": summary}
-
-
-def main(stem: str, rundirs: list[str]) -> None:
-    granular_dir, fluid_dir = rundirs
-    cases = {"granular": hopper.load(granular_dir), "fluid": hopper.load(fluid_dir)}
-    curves = {name: depth_curve(run) for name, run in cases.items()}
+def main(stem: str, runs: dict, facts: dict) -> None:
+    cases = {"granular": hopper.load(runs["granular"]), "fluid": hopper.load(runs["fluid"])}
+    curves = {name: hopper.depth_curve(run) for name, run in cases.items()}
     labels = {"granular": f"frictionless disks, e = {cases['granular'].model['e']:g}",
               "fluid": f"Lennard-Jones liquid, T = {cases['fluid'].model['T']:g}"}
     fig, (ax_t, ax_h) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
@@ -95,10 +61,9 @@ def main(stem: str, rundirs: list[str]) -> None:
            "depth_slope": c["summary"]["depth_slope"],
            "torricelli_slope": c["summary"]["torricelli_slope"],
            "parameters": cases[name].model,
-           "engine": cases[name].record["engine"],
-           "engine_version": cases[name].record["engine_version"]}
+           "engines": figio.engines([cases[name].record])}
         for name, c in curves.items()})
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "fig1")

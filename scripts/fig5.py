@@ -1,6 +1,6 @@
 """Figure `fig5` (paper fig 5): flow patterns of the discharge through a hole.
 
-    python scripts/fig5.py FIGURES/fig5 HOPPER_RUN
+    make fig5      (its run: role `discharge`, workflow/plans/fig5.py)
 
 Disks are coloured by the horizontal band (3 lattice rows) they started in,
 like dyed layers in an experiment, so the free-falling wedge above the hole,
@@ -22,14 +22,6 @@ from matplotlib.colors import ListedColormap
 
 from analysis import hopper, structure
 from scripts import figio
-from workflow.figures import Figure, Plan
-
-
-def plan(settings: dict) -> list[Plan]:
-    return [Plan("hopper", {"a": 10})]
-
-
-FIGURE = Figure("fig5", "paper", plan, description="flow patterns through a 10 D hole")
 
 BAND_ROWS = 3
 FRACTIONS_OUT = (0.15, 0.45)
@@ -56,9 +48,8 @@ def frame_axes(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
-def main(stem: str, rundirs: list[str]) -> None:
-    rundir, = rundirs
-    run = hopper.load(rundir)
+def main(stem: str, runs: dict, facts: dict) -> None:
+    run = hopper.load(runs["discharge"])
     D, N = run.model["D"], run.traj.n_atoms
     band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
     frames = [int(np.argmax(run.out >= f * N)) for f in FRACTIONS_OUT]
@@ -82,12 +73,12 @@ def main(stem: str, rundirs: list[str]) -> None:
     figio.save(fig, stem, {
         "a_over_D": run.a, "times": [run.t[k] for k in frames],
         "disks_out": [run.out[k] for k in frames], "N": N,
-        "band_rows": BAND_ROWS, "engine": run.record["engine"],
-        "engine_version": run.record["engine_version"], "parameters": run.model,
+        "band_rows": BAND_ROWS, "engines": figio.engines([run.record]),
+        "parameters": run.model,
         "animation": f"{Path(stem).name}.gif",
     })
     plt.close(fig)
-    animate(run, band, Path(stem).with_suffix(".gif"))
+    animate(run, band, figio.path_of(stem, ".gif"))
 
 
 def animate(run, band, path: Path, max_frames: int = 80) -> None:
@@ -109,4 +100,4 @@ def animate(run, band, path: Path, max_frames: int = 80) -> None:
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "fig5")

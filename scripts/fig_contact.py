@@ -1,10 +1,9 @@
 """Figure `contact`: the soft contact model against hard-disk collisions.
 
-    python -m scripts.fig_contact FIGURES/contact RUNDIR ...
-
-RUNDIRs are decks/collision.in runs (plan: both engines, both contact
-kinds, dt/tc swept at v = 5 and v swept at the contact model's default
-steps per contact). Panels:
+Roles (workflow/plans/contact.py): `dt/ENGINE/KIND/SPC`, decks/collision.in
+runs with dt/tc swept at v = 5, and `v/ENGINE/KIND/V`, the impact speed
+swept at the contact model's default steps per contact; both engines, both
+contact kinds. Panels:
 (a) restitution against dt/tc, the mean over contact phases and the range
 of single collisions, per engine and contact kind, with the guard's limit
 and the default; (b) e against impact speed at the default dt;
@@ -13,76 +12,22 @@ and the default; (b) e against impact speed at the default dt;
 from __future__ import annotations
 
 from collections import defaultdict
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import collision, contact, trajectory
+from analysis import collision
 from scripts import figio
-from workflow import schema
-from workflow.figures import Figure, Plan
-
-SWEPT_SPC = (40, 20, 10, 5, 3, 2, 1.5)   # steps per contact at v = 5
-SWEPT_V = (1, 5, 15)                      # impact speeds at the default dt
-KINDS = ("pair", "wall")
-# every collision runs at the stiffness derived for vmax = 15, 16 phases
-COLLISION = {"vmax": 15, "copies": 16, "allow_unstable_dt": 1}
-
-
-def default_spc() -> float:
-    """The contact model's default steps per contact (its deck's)."""
-    return float(schema.specs("collision")["steps_per_contact"].default)
-
-
-def plan(settings: dict) -> list[Plan]:
-    """Both engines by design (pinned), both contact kinds."""
-    out = []
-    for engine in schema.ENGINES:
-        for kind in KINDS:
-            base = {"engine": engine, "kind": kind, **COLLISION}
-            out += [Plan("collision", {**base, "v": 5, "steps_per_contact": s},
-                         frozenset({"engine"})) for s in SWEPT_SPC]
-            out += [Plan("collision", {**base, "v": v, "steps_per_contact": default_spc()},
-                         frozenset({"engine"})) for v in SWEPT_V]
-    return out
-
-
-FIGURE = Figure("contact", "paper", plan,
-                description="restitution, contact time and overlap against dt/tc")
 
 STYLE = {("lammps", "pair"): ("C0", "o"), ("lammps", "wall"): ("C1", "s"),
          ("liggghts", "pair"): ("C2", "^"), ("liggghts", "wall"): ("C3", "v")}
 
 
-def measure_run(rundir: Path) -> dict:
-    record, traj = trajectory.load_run(rundir)
-    model = contact.read_contact_model(rundir)
-    var = record["inputs"]
-    kind, copies = var["kind"], int(var["copies"])
-    hits = collision.measure(traj, kind, copies, model["dt"])
-    m_eff = model["m"] / 2 if kind == "pair" else model["m"]
-    v = float(var["v"])
-    e = np.array([h.e for h in hits])
-    tc_theory = contact.contact_time(model["kn"], m_eff, model["e"])
-    return {
-        "engine": record["engine"], "engine_version": record["engine_version"],
-        "kind": kind, "v": v, "steps_per_contact": float(var["steps_per_contact"]),
-        "dt_over_tc": model["dt"] / tc_theory, "e_target": model["e"],
-        "e_mean": e.mean(), "e_min": e.min(), "e_max": e.max(),
-        "contact_time_over_theory": np.mean([h.contact_time for h in hits]) / tc_theory,
-        "peak_overlap_over_theory": np.mean([h.peak_overlap for h in hits])
-        / contact.peak_overlap(v, model["kn"], m_eff, model["e"]),
-        "peak_overlap_over_D": max(h.peak_overlap for h in hits) / model["D"],
-        "max_dt_over_tc": model["max_dt_over_tc"],
-    }
-
-
-def main(stem: str, rundirs: list[str]) -> None:
-    default = default_spc()
-    rows = [measure_run(Path(d)) for d in dict.fromkeys(rundirs)]
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
-    ax_dt, ax_v, ax_tc, ax_ov = axes.ravel()
+def draw_groups(axes, rows: list[dict], default: float) -> None:
+    """(a) restitution error, (c) contact time, (d) peak overlap against
+    dt/tc at v = 5, and (b) e against the speed at the default dt, per
+    engine and contact kind."""
+    ax_dt, ax_v, ax_tc, ax_ov = axes
     groups = defaultdict(list)
     for r in rows:
         groups[(r["engine"], r["kind"])].append(r)
@@ -108,7 +53,10 @@ def main(stem: str, rundirs: list[str]) -> None:
                    marker=marker, color=colour, label=label)
         ax_ov.plot(x, [r["peak_overlap_over_theory"] for r in sweep],
                    marker=marker, color=colour, label=label)
-    limit = rows[0]["max_dt_over_tc"]
+
+
+def label_axes(axes, rows: list[dict], default: float, limit: float) -> None:
+    ax_dt, ax_v, ax_tc, ax_ov = axes
     for ax in (ax_dt, ax_tc, ax_ov):
         ax.set_xscale("log")
         ax.set_xticks([0.02, 0.05, 0.1, 0.2, 0.5], ["0.02", "0.05", "0.1", "0.2", "0.5"])
@@ -136,6 +84,18 @@ def main(stem: str, rundirs: list[str]) -> None:
     ax_ov.axhline(1.0, color="grey", lw=0.8)
     ax_ov.set_ylabel("peak overlap / theory")
     ax_ov.set_title("(d) peak overlap", fontsize=9)
+
+
+def main(stem: str, runs: dict, facts: dict) -> None:
+    by_dir = {d: collision.run_summary(d) for d in dict.fromkeys(runs.values())}
+    rows = list(by_dir.values())
+    # the speed sweep runs at the contact model's default steps per contact
+    default = next(by_dir[d]["steps_per_contact"] for role, d in runs.items()
+                   if role.startswith("v/"))
+    limit = rows[0]["max_dt_over_tc"]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    draw_groups(axes.ravel(), rows, default)
+    label_axes(axes.ravel(), rows, default, limit)
     fig.suptitle("Hooke spring-dashpot disks, e = %.2f: how well a soft contact "
                  "reproduces a hard collision" % rows[0]["e_target"])
     fig.tight_layout()
@@ -151,4 +111,4 @@ def main(stem: str, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "contact")

@@ -1,53 +1,19 @@
 """Figure `settle`: the square lattice settles into a triangular packing.
 
-    python -m scripts.fig_settle FIGURES/settle SETTLED_RUN ELASTIC_RUN
-
-SETTLED_RUN is decks/settle.in at the paper's parameters (e = 0.95);
-ELASTIC_RUN the same deck with e = 1, run as long. Panels: the initial
-lattice, the settled bed and the elastic gas coloured by |psi6|; density
-and order per layer; kinetic energy against time.
+Roles (workflow/plans/settle.py): `settled`, decks/settle.in at the paper's
+parameters; `elastic`, the same deck with e = 1, run as long. Panels: the
+initial lattice, the settled bed and the elastic gas coloured by |psi6|;
+density and order per layer; kinetic energy against time.
 """
 from __future__ import annotations
-
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
 
-from analysis import contact, settling, structure, trajectory
+from analysis import paper, settling, structure
+from analysis.trajectory import DataError
 from scripts import figio
-from workflow.figures import Figure, Plan
-
-# the elastic contrast runs as long as the inelastic bed needs to settle
-ELASTIC = {"e": 1, "t_max": 1}
-
-
-def plan(settings: dict) -> list[Plan]:
-    """The settled bed at the decks' defaults, and the same lattice with
-    e = 1 (pinned: it is the contrast)."""
-    return [Plan("settle"), Plan("settle", ELASTIC, frozenset({"e"}))]
-
-
-FIGURE = Figure("settle", "paper", plan,
-                description="the lattice settles into a triangular packing")
-
-PAPER = {"bottom_density_over_nc": "within a few % of 1",
-         "ordered_layers": 27, "top_height_over_L": 0.85}
-
-
-def load(rundir: Path) -> dict:
-    record, traj = trajectory.load_run(rundir)
-    model = contact.read_contact_model(rundir)
-    scene = trajectory.read_printed(rundir, "SETTLE PARAMETERS")
-    result = trajectory.read_printed(rundir, "SETTLE RESULT")
-    energy = settling.read_columns(rundir / "energy.txt", 3)
-    overlap = settling.read_columns(rundir / "overlap.txt", 3)
-    D, L = model["D"], scene["L"]
-    final = settling.bed_summary(traj.pos[-1], traj.radius[-1], D, L)
-    return dict(record=record, traj=traj, model=model, scene=scene,
-                result=result, energy=energy, overlap=overlap, final=final,
-                D=D, L=L)
 
 
 def draw_bed(ax, pos, D, L, colour, title):
@@ -66,19 +32,11 @@ def draw_bed(ax, pos, D, L, colour, title):
     return disks
 
 
-def main(stem: str, rundirs: list[str]) -> None:
-    settled_dir, elastic_dir = rundirs
-    run = load(Path(settled_dir))
-    gas = load(Path(elastic_dir))
+def draw_beds(axes, run: dict, gas: dict, t_settle: float):
+    """(a) the lattice at t = 0, (b) the settled bed, (c) the elastic gas,
+    coloured by |psi6|."""
+    ax_init, ax_bed, ax_gas = axes
     D, L = run["D"], run["L"]
-    t_settle = run["result"]["t"] if run["result"]["settled"] else float("nan")
-    frame_times = (run["traj"].steps - run["traj"].steps[0]) * run["model"]["dt"]
-
-    fig = plt.figure(figsize=(13, 9), layout="constrained")
-    grid = fig.add_gridspec(2, 3)
-    ax_init, ax_bed, ax_gas = (fig.add_subplot(grid[0, k]) for k in range(3))
-    ax_den, ax_ord, ax_ke = (fig.add_subplot(grid[1, k]) for k in range(3))
-
     initial = run["traj"].pos[0]
     draw_bed(ax_init, initial, D, L, np.abs(structure.hexatic_order(initial, D)),
              f"(a) t = 0: {len(initial)} disks on a square lattice, kT = 1")
@@ -88,8 +46,14 @@ def main(stem: str, rundirs: list[str]) -> None:
     draw_bed(ax_gas, gas["traj"].pos[-1], D, L, np.abs(gas["final"]["psi6"]),
              f"(c) e = {gas['model']['e']:g} at t = {gas_time:.2f}: hot and expanded,\n"
              "crystalline only where the column compresses it")
-    fig.colorbar(disks, ax=ax_gas, label="|psi6|", shrink=0.8)
+    ax_gas.figure.colorbar(disks, ax=ax_gas, label="|psi6|", shrink=0.8)
+    return gas_time
 
+
+def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
+    """(d) density and (e) order per layer, (f) kinetic energy."""
+    ax_den, ax_ord, ax_ke = axes
+    L = run["L"]
     for case, style, label in ((run, "C0", f"e = {run['model']['e']:g}"),
                                (gas, "C3", f"e = {gas['model']['e']:g}")):
         lay = case["final"]["layers"]
@@ -122,46 +86,41 @@ def main(stem: str, rundirs: list[str]) -> None:
     ax_ke.set_title(f"(f) energy; at rest below {ke_limit:.2g}\n"
                     f"= {run['scene']['ke_rest']:g} m g D", fontsize=9)
     ax_ke.legend(fontsize=8)
+
+
+def main(stem: str, runs: dict, facts: dict) -> None:
+    run, gas = settling.load(runs["settled"]), settling.load(runs["elastic"])
+    if gas["model"]["e"] != 1.0:
+        raise DataError(f"{runs['elastic']}: the elastic contrast must have e = 1, not "
+                        f"{gas['model']['e']:g}")
+    D = run["D"]
+    t_settle = run["result"]["t"] if run["result"]["settled"] else float("nan")
+    frame_times = (run["traj"].steps - run["traj"].steps[0]) * run["model"]["dt"]
+    fig = plt.figure(figsize=(13, 9), layout="constrained")
+    grid = fig.add_gridspec(2, 3)
+    gas_time = draw_beds([fig.add_subplot(grid[0, k]) for k in range(3)], run, gas, t_settle)
+    draw_profiles([fig.add_subplot(grid[1, k]) for k in range(3)], run, gas, t_settle)
     fig.suptitle(f"Settling under gravity, g = {run['model']['g']:g}, D = {D:g} L "
                  f"(alpha = mgD/kT = {run['model']['g'] * D:g}); "
                  f"{run['record']['engine']}", fontsize=11)
-
-    def stats(case):
-        f = case["final"]
-        return {k: f[k] for k in ("bottom_density_over_nc",
-                                  "bottom_density_full_width_over_nc",
-                                  "ordered_layers", "filled_layers",
-                                  "top_height_over_L", "mean_order",
-                                  "crystalline_fraction")} | {
-            "peak_overlap_disk_disk_over_D": case["overlap"][:, 1].max() / D,
-            "peak_overlap_disk_wall_over_D": case["overlap"][:, 2].max() / D,
-            "layer_y_over_L": f["layers"].y / L,
-            "layer_density_over_nc": f["layers"].density,
-            "layer_order": f["layers"].order,
-            "layer_crystalline_fraction": f["layers"].crystalline,
-            "energy_t": case["energy"][:, 0],
-            "energy_ke_per_disk": case["energy"][:, 1],
-        }
-
-    settled = stats(run)
+    settled = settling.statistics(run)
     figio.save(fig, stem, {
         **{k: settled[k] for k in ("bottom_density_over_nc", "ordered_layers",
                                    "top_height_over_L")},
         "settle_time": t_settle,
-        "engine": run["record"]["engine"],
-        "engine_version": run["record"]["engine_version"],
+        "engines": figio.engines([run["record"]]),
         "np": run["record"]["np"],
         "parameters": {**run["scene"], **run["model"]},
-        "paper": PAPER,
+        "paper": paper.SETTLED,
         "order_criterion": {"coherence": structure.COHERENCE,
                             "min_abs_psi6": structure.MIN_PSI6,
                             "min_solid_bonds": structure.MIN_SOLID_BONDS,
                             "ordered_fraction": structure.ORDERED_FRACTION},
         "settled": settled,
-        "elastic": stats(gas) | {"e": gas["model"]["e"], "t_end": gas_time},
+        "elastic": settling.statistics(gas) | {"e": gas["model"]["e"], "t_end": gas_time},
         "frame_times": frame_times,
     })
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "settle")

@@ -19,28 +19,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from analysis import beverloo as silo
-from scripts import beverloo, figio
-from workflow.figures import Figure, Plan
-
-HOLE = 10
+from scripts import figio
 
 
-def plan(settings: dict) -> list[Plan]:
-    return [Plan("silo", {**beverloo.SILO, "N": n, "a": HOLE, "t_run": beverloo.t_run(HOLE),
-                          "mu": mu, "mu_wall": mu})
-            for mu in settings["mus"] for n in settings["counts"]]
-
-
-FIGURE = Figure("silo_depth", "fidelity", plan, settings={
-    "counts": (2500, 5000, 10000, 20000), "mus": (0.0, 0.5)},
-    description="exit velocity against the depth of the constant-head silo, mu 0 and 0.5")
-
-
-def main(stem: str, rundirs: list[str]) -> None:
-    runs = [silo.load(d) for d in dict.fromkeys(rundirs)]
+def main(stem: str, runs: dict, facts: dict) -> None:
+    runs = [silo.load(d) for d in dict.fromkeys(runs.values())]
     series: dict[float, list[dict]] = {}
     for run in runs:
-        s = beverloo.summarise([run], beverloo.SKIP_SCALE)
+        s = silo.hole_summary([run])
         head = float(run.scene["bed_height"])
         series.setdefault(float(run.model["mu"]), []).append(
             {"N": run.N, "head": head, "head_over_D": head / run.model["D"],
@@ -48,7 +34,7 @@ def main(stem: str, rundirs: list[str]) -> None:
              "v0_over_sqrt_gA": s["v0_over_sqrt_gA"]})
     g = runs[0].model["g"]
     fig, (ax_v, ax_w) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
-    data = {"a_over_D": HOLE, "width_over_D": beverloo.SILO["width"], "series": {},
+    data = {"a_over_D": facts["a_over_D"], "width_over_D": facts["width_over_D"], "series": {},
             "torricelli_slope": float(np.sqrt(2 * g))}
     for k, (mu, pts) in enumerate(sorted(series.items())):
         pts.sort(key=lambda p: p["head"])
@@ -74,7 +60,8 @@ def main(stem: str, rundirs: list[str]) -> None:
     ax_v.set_ylabel("outlet centre velocity v0 [L/T]")
     ax_v.set_ylim(0, None)
     ax_v.legend(fontsize=8)
-    ax_v.set_title(f"(a) constant-head silo, {beverloo.SILO['width']:g} D wide, a = {HOLE} D",
+    ax_v.set_title(f"(a) constant-head silo, {facts['width_over_D']:g} D wide, "
+                   f"a = {facts['a_over_D']} D",
                    fontsize=9)
     ax_w.set_xlabel("head h [L]")
     ax_w.set_ylabel("flow rate W [disks per T]")
@@ -88,4 +75,4 @@ def main(stem: str, rundirs: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    figio.cli(main)
+    figio.cli(main, "silo_depth")

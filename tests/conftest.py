@@ -3,7 +3,7 @@
 Every scene run of the tests is a workflow.schema.Run, made by
 workflow.execute in a temporary root exactly as the Snakemake rules make it
 (its directory is named by its parameters; its bed is made first when
-missing). Runner-level tests call scripts/run.py directly.
+missing). Runner-level tests call workflow/run.py directly.
 
 Markers (pytest.ini): `engine` for tests that start LAMMPS or LIGGGHTS,
 `slow` for those that take more than about half a minute;
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts import run as runner
+from workflow import run as runner
 from workflow import execute, schema
 
 REPO = Path(__file__).resolve().parent.parent

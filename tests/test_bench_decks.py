@@ -1,4 +1,4 @@
-"""The decks behind `make bench` (scripts/bench.py), checked for behaviour,
+"""The decks behind `make bench` (scripts/bench.py, workflow/plans/bench.py), checked for behaviour,
 never for speed.
 
 - decks/lammps/contact.in with lammps_pair = granular runs the frictionless
@@ -65,7 +65,7 @@ def test_chute_keeps_every_sphere(run_scene):
     again = trajectory.read_printed(rundir, "CHUTE RESULT")
     assert again["atoms"] == 32000 and again["flowing"] == result["flowing"]
     assert [a for _, _, a in cost.loop_lines(rundir)] == [32000, 32000]
-    row = bench.measure(rundir)
+    row = bench.measure(rundir, "chute")
     assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
     assert row["neighbours_per_atom"] > 0
 

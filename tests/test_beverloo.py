@@ -25,7 +25,7 @@ import pytest
 
 from analysis import beverloo, trajectory
 from conftest import REPO, runner
-from scripts import checkpoint
+from workflow import checkpoint
 from workflow import schema
 
 # ---- synthetic: the fits -----------------------------------------------------
@@ -297,18 +297,19 @@ def test_skipped_feeds_keep_every_disk(run_scene):
     check_frames(run, traj)
 
 
-def test_bad_silo_input_is_refused(run_scene):
-    """Ranges by the schema, before any engine; the geometry by the deck's
-    guards, before the first step."""
+def test_bad_silo_input_is_refused(run_scene, raw_engine):
+    """Ranges by the schema, and the geometry by the deck's own guards,
+    both before any engine starts; the engine started by hand on the deck
+    refuses the geometry with the same guard."""
     for variables, message in (({"a": 12, "a_max": 10}, "a_max = 10 is out of range"),
-                               ({"feed_gap": 0.9}, "feed_gap = 0.9 is out of range")):
-        with pytest.raises(schema.ParameterError, match=message):
-            run_scene("silo", "lammps", **variables)
-    for variables, message in (({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
+                               ({"feed_gap": 0.9}, "feed_gap = 0.9 is out of range"),
+                               ({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
                                ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),
                                ({"N": 50, "width": 25}, "too short for a steady flow")):
-        with pytest.raises(runner.RunError, match=message):
+        with pytest.raises(schema.ParameterError, match=message):
             run_scene("silo", "lammps", **variables)
+    status, out = raw_engine("silo.in", "lammps", a=30, width=25, a_max=30)
+    assert status != 0 and "GUARD FAILED: hole width a*D" in out
 
 
 # ---- a killed silo resumes from its checkpoint --------------------------------
@@ -329,7 +330,7 @@ def kill_after_checkpoint(rundir, engine, variables, t_kill=T_KILL, timeout=600)
     checkpoint. Then leave behind what a run killed a little later would
     have: a row of silo.txt and a traj.dump frame past the checkpoint, the
     frame cut short."""
-    args = [sys.executable, str(REPO / "scripts" / "run.py"), str(REPO / "decks" / "silo.in"),
+    args = [sys.executable, "-m", "workflow.run", str(REPO / "decks" / "silo.in"),
             str(rundir), "--quiet", "--engine", engine]
     for k, v in variables.items():
         args += ["-v", k, str(v)]

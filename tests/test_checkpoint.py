@@ -1,4 +1,4 @@
-"""scripts/checkpoint.py on made-up run directories: reading a checkpoint,
+"""workflow/checkpoint.py on made-up run directories: reading a checkpoint,
 cutting the outputs back to it, dropping repeated frames, and starting
 afresh when the attempt differs. (The silo deck's kill-and-resume is in
 tests/test_beverloo.py.)"""
@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from scripts import checkpoint
+from workflow import checkpoint
 
 
 def frame(step, ids):

@@ -2,7 +2,7 @@
 is what its template renders from figures/*.json and the decks now (a
 number in the docs that disagrees with its JSON fails here), and rendering
 twice gives the same pages."""
-from scripts import docs
+from workflow import docs
 
 
 def test_docs_agree_with_the_json():

@@ -50,14 +50,21 @@ def test_deck_guards_stop_a_hand_started_engine(raw_engine, engine, variables, m
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_guard_refusal_reads_as_a_refusal(run_scene, engine):
-    """Through the runner, a guard's stop is reported as the deck refusing
-    its input, with the guard's message alone."""
+def test_guard_refusal_reads_as_a_refusal(tmp_path, raw_engine, engine):
+    """The deck's guard, judged before the engine starts (workflow.guards):
+    through the schema and through the runner alike the deck refuses its
+    input with the guard's own message, and no engine ran; the engine
+    started on the deck by hand stops at the same guard."""
+    with pytest.raises(schema.ParameterError, match="collision.in refuses these inputs: "
+                                                     "steps_per_contact = 5"):
+        schema.Run.make("collision", {"steps_per_contact": 5, "engine": engine})
     with pytest.raises(runner.RunError) as err:
-        run_scene("collision", engine, steps_per_contact=5)
-    text = str(err.value)
-    assert "collision.in refused its input: steps_per_contact = 5" in text
-    assert "ERROR" not in text
+        runner.run(REPO / "decks" / "collision.in", tmp_path / "r", engine, 1,
+                   {"steps_per_contact": "5"}, echo=None)
+    assert "collision.in refused its input: steps_per_contact = 5" in str(err.value)
+    assert not (tmp_path / "r" / "screen.log").exists()
+    status, out = raw_engine("collision.in", engine, steps_per_contact=5)
+    assert status != 0 and "GUARD FAILED: steps_per_contact = 5" in out
 
 
 @pytest.mark.parametrize("engine", ENGINES)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from analysis import hopper, trajectory
-from conftest import ENGINES, SEEDS, run_notebook, runner
+from conftest import ENGINES, SEEDS, run_notebook
 from workflow import schema
 
 T_MAX = 0.8  # long enough for the steady stage of a 10 D hole (t ~ 0.1-0.9)
@@ -108,11 +108,12 @@ def test_engines_agree(discharge):
 
 
 def test_bad_hole_is_refused(run_scene):
-    """The schema refuses a hole no wider than a disk before anything runs;
-    the deck's guard refuses one as wide as the box (it needs D and L)."""
+    """The schema refuses a hole no wider than a disk, and the deck's guard
+    one as wide as the box (it needs D and L), both before anything runs
+    (the bed is not settled first)."""
     with pytest.raises(schema.ParameterError, match="no wider than one disk"):
         run_scene("hopper", "lammps", a=1)
-    with pytest.raises(runner.RunError, match="not narrower than the box"):
+    with pytest.raises(schema.ParameterError, match="not narrower than the box"):
         run_scene("hopper", "lammps", bed={"side": 10}, a=40)
 
 

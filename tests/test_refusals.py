@@ -13,7 +13,7 @@ from analysis import hopper, trajectory
 from conftest import ENGINES, REPO
 from workflow import schema
 
-RUN_PY = [sys.executable, "-m", "scripts.run"]
+RUN_PY = [sys.executable, "-m", "workflow.run"]
 SMALL = {"side": 10}   # 100 disks, settled to rest
 # a bed the hopper deck takes as it is: settled at the hopper's own D
 HOPPER_BED = {**SMALL, "D": schema.specs("hopper")["D"].default}
@@ -245,18 +245,28 @@ def test_exit_log_cut_at_a_frame_boundary_names_the_file(small_discharge, tmp_pa
         hopper.load(d)
 
 
-# ---- 10: a failed rerun leaves no old outputs ------------------------------------
+# ---- 10: a rerun never mixes with, nor silently wipes, another run -------------
 @pytest.mark.engine
-def test_a_failed_rerun_clears_the_old_outputs(tmp_path):
+def test_a_rerun_neither_wipes_another_run_nor_leaves_old_outputs(tmp_path):
+    """A rerun that a guard refuses is refused before anything: the finished
+    run stays whole. Other inputs in the same directory are another run:
+    refused unless --replace. A replacing run that fails leaves none of the
+    old outputs and no done.json."""
     rundir = tmp_path / "r"
     ok = cli("decks/settle.in", rundir, "-v", "side", "10", "-v", "t_max", "0.2", "--quiet")
     assert ok.returncode == 0 and (rundir / "bed.data").exists()
+    refused = cli("decks/settle.in", rundir, "-v", "side", "10", "-v", "t_max", "0.2",
+                  "-v", "steps_per_contact", "5", "--quiet")
+    assert "refused its input: steps_per_contact = 5 gives dt/tc = 0.2" in one_line(refused)
+    assert (rundir / "bed.data").exists() and (rundir / "done.json").exists()
+    other = cli("decks/settle.in", rundir, "-v", "side", "10", "-v", "t_max", "0.3", "--quiet")
+    assert "holds a finished run of decks/settle.in" in one_line(other)
+    assert (rundir / "bed.data").exists() and (rundir / "done.json").exists()
     failed = cli("decks/settle.in", rundir, "-v", "side", "10", "-v", "t_max", "0.2",
-                 "-v", "steps_per_contact", "5", "--quiet")
-    assert failed.returncode != 0 and "refused its input" in failed.stderr
-    assert not (rundir / "bed.data").exists() and not (rundir / "traj.dump").exists()
-    assert not (rundir / "done.json").exists()
-    assert "time step too large" in (rundir / "screen.log").read_text()
+                 "-v", "steps_per_contact", "1.2", "-v", "allow_unstable_dt", "1",
+                 "--replace", "--quiet")
+    assert failed.returncode != 0 and "lammps failed" in failed.stderr
+    assert not (rundir / "bed.data").exists() and not (rundir / "done.json").exists()
 
 
 # ---- 9: dispersity on both engines -----------------------------------------------

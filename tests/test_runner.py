@@ -9,7 +9,7 @@ import pytest
 from analysis import trajectory
 from conftest import ENGINES, REPO, runner
 
-RUN_PY = [sys.executable, str(REPO / "scripts" / "run.py")]
+RUN_PY = [sys.executable, "-m", "workflow.run"]
 
 
 @pytest.mark.parametrize("engine", ENGINES)

@@ -1,6 +1,6 @@
 """The contact model's guards against where the method really breaks
-(scripts/stability_map.py maps it): every point the map's classifier calls
-unstable is refused by the guards before its first step; a point just inside
+(the stability_map figure maps it): every point the map's classifier calls
+unstable is refused by the guards before any engine starts; a point just inside
 the guards settles cleanly; the soft-spring switch lets a sweep past the
 two too-soft-spring guards, and only those.
 
@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from analysis import contact, settling, sweep, trajectory
-from conftest import ENGINES, make_run, runner
+from conftest import ENGINES, make_run
 from workflow import decks, schema
 
 T_MAP = 0.3    # the map's settling runs
@@ -71,15 +71,15 @@ def test_guards_refuse_what_is_unstable(run_scene, tmp_path, point):
             or spring["load_over_tol"] * spring["overlap_tol"] > sweep.PASS_THROUGH)
     cls, why = classify(rundir, failure)
     assert cls == sweep.UNSTABLE, why
-    # guards on, on both engines: refused before the first step
+    # guards on, on both engines: refused before any engine starts, by the
+    # schema (a build) and by the runner (a sweep recording its failures)
     for engine in ENGINES:
-        with pytest.raises(runner.RunError) as err:
-            run_scene("settle", engine, t_max=T_MAP, **knobs)
-        assert "refused its input" in str(err.value)
-        on = make_run("settle", engine, t_max=T_MAP, **knobs).path(tmp_path / "runs")
-        assert not (on / "traj.dump").exists()
-        assert not (on / "done.json").exists()
-        assert "Loop time" not in (on / "screen.log").read_text()
+        with pytest.raises(schema.ParameterError, match="settle.in refuses these inputs"):
+            make_run("settle", engine, t_max=T_MAP, **knobs)
+        on = run_scene("settle", engine, t_max=T_MAP, record_failure=1, **knobs)
+        record = trajectory.read_json(on / "done.json")
+        assert record["refused"] and "refused its input" in record["failed"]
+        assert not (on / "traj.dump").exists() and not (on / "screen.log").exists()
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -114,9 +114,9 @@ SOFT = {  # (variables, what the guard's message says)
 @pytest.mark.parametrize("engine", ENGINES)
 def test_soft_spring_switch(run_scene, tmp_path, engine, guard):
     variables, message = SOFT[guard]
-    with pytest.raises(runner.RunError) as err:   # default: off
+    with pytest.raises(schema.ParameterError) as err:   # default: off
         run_scene("collision", engine, **variables)
-    assert "refused its input" in str(err.value) and message in str(err.value)
+    assert "refuses these inputs" in str(err.value) and message in str(err.value)
     assert not any((tmp_path / "runs" / "collision").glob("*/traj.dump"))
     rundir = run_scene("collision", engine, allow_soft_spring=1, **variables)
     assert (rundir / "done.json").exists()
@@ -125,6 +125,6 @@ def test_soft_spring_switch(run_scene, tmp_path, engine, guard):
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_soft_spring_switch_leaves_the_time_step_guard(run_scene, engine):
-    with pytest.raises(runner.RunError, match="time step too large"):
+    with pytest.raises(schema.ParameterError, match="time step too large"):
         run_scene("collision", engine, kn=1.0e5, allow_soft_spring=1,
                  steps_per_contact=5)

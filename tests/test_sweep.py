@@ -1,10 +1,12 @@
-"""The speed-accuracy chart's choice of each scene's setting
-(scripts/speed_accuracy.py: choose_defaults, on made-up points) and the
-decks' defaults it is compared with (analysis/sweep.py: deck_defaults)."""
+"""The speed-accuracy rule's choice of each scene's setting
+(analysis/speed_accuracy.py: choose_defaults, on made-up points)."""
 import pytest
 
-from analysis import sweep
-from scripts import speed_accuracy as chart
+from analysis import speed_accuracy as rule
+
+FACTS = {"max_dt_over_tc": 0.1, "reference": (0.01, 20),
+         "scene_defaults": {s: (0.0316, 10) for s in rule.OBSERVABLES},
+         "decks": {s: f"{s}.in" for s in rule.OBSERVABLES}}
 
 
 def point(scene, tol, spc, cost, errors, kn=None):
@@ -34,7 +36,7 @@ def test_the_cheapest_within_tolerance_inside_the_guard():
     pts = [hopper(0.01, 20, 30.0, 0.002), hopper(0.0316, 10, 6.0, 0.008),
            hopper(0.0316, 5, 3.0, 0.001),      # dt/tc 0.2: beyond the guard
            hopper(0.1, 10, 2.5, 0.03)]         # too far from the stiff limit
-    d = chart.choose_defaults(pts, {}, 0.01)["hopper"]
+    d = rule.choose_defaults(pts, {}, 0.01, FACTS)["hopper"]
     assert d["cheapest_within_tolerance"]["overlap_tol"] == 0.0316
     assert d["cheapest_within_tolerance"]["steps_per_contact"] == 10
     assert d["cheapest_ignoring_the_guard"]["steps_per_contact"] == 5
@@ -44,7 +46,7 @@ def test_the_cheapest_within_tolerance_inside_the_guard():
 def test_an_error_below_the_noise_counts_as_within():
     pts = [hopper(0.01, 20, 30.0, 0.002), hopper(0.1, 10, 2.5, 0.03)]
     noise = {"hopper/v_exit": {"relative_noise": 0.05}, "hopper/rate": {"relative_noise": 0.05}}
-    d = chart.choose_defaults(pts, noise, 0.01)["hopper"]
+    d = rule.choose_defaults(pts, noise, 0.01, FACTS)["hopper"]
     assert d["cheapest_within_tolerance"]["overlap_tol"] == 0.1
 
 
@@ -54,19 +56,7 @@ def test_the_bed_is_no_softer_than_the_hopper_that_reads_it():
     pts = [hopper(0.01, 20, 30.0, 0.002), hopper(0.0316, 10, 6.0, 0.008),
            settle(0.01, 20, 50.0, 0.001), settle(0.01, 10, 25.0, 0.004),
            settle(0.1, 20, 6.0, 0.005)]
-    d = chart.choose_defaults(pts, {}, 0.01)["settle"]
+    d = rule.choose_defaults(pts, {}, 0.01, FACTS)["settle"]
     assert d["kn_floor"] == pytest.approx(1.0 / 0.0316**2)
     assert d["cheapest_within_tolerance"]["overlap_tol"] == 0.01
     assert d["cheapest_within_tolerance"]["steps_per_contact"] == 10
-
-
-def test_deck_defaults(tmp_path):
-    """A deck's own index line wins over the contact model's default, the
-    first definition over a later one, and a comment is no definition."""
-    deck = tmp_path / "scene.in"
-    deck.write_text("# variable overlap_tol index 0.5\n"
-                    "variable        overlap_tol       index 0.0316\n"
-                    "variable overlap_tol index 0.2\n")
-    assert sweep.deck_defaults(deck) == (0.0316, sweep.DEFAULT_STEPS_PER_CONTACT)
-    deck.write_text("variable steps_per_contact index 40\n")
-    assert sweep.deck_defaults(deck) == (sweep.DEFAULT_OVERLAP_TOL, 40.0)

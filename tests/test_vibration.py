@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from analysis import trajectory, vibration
-from conftest import ENGINES, SEEDS, SETTLED_D, run_notebook, runner
+from conftest import ENGINES, SEEDS, SETTLED_D, run_notebook
+from workflow import schema
 
 
 @pytest.mark.parametrize("engine", ENGINES)
@@ -243,7 +244,9 @@ def test_a_floor_with_a_hole_loses_disks_into_the_catch_floor(shared_scene, engi
 
 
 def test_only_the_stationary_floor_has_a_hole(run_scene):
-    with pytest.raises(runner.RunError, match="only the stationary floor has a hole"):
+    """Refused before anything runs, the bed's settling too (the deck's
+    guard, judged up front)."""
+    with pytest.raises(schema.ParameterError, match="only the stationary floor has a hole"):
         run_scene("vibrate", "lammps", a=5, floor="moving", t_run=0.01)
 
 

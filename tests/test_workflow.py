@@ -18,26 +18,32 @@ import pytest
 from conftest import REPO
 from workflow import build, decks, figures, schema
 
-PARTS = ("decks", "workflow", "scripts", "analysis")
+PARTS = ("decks", "workflow", "scripts", "analysis", "edmd")
 
 
 # ---- names and parameters (no engine) -----------------------------------------
 @pytest.mark.parametrize("scene_name", list(schema.SCENES))
 def test_names_round_trip_for_every_scene(scene_name):
-    """Every input of every scene, set to a value other than its default,
-    is spelled in the run's name and read back by name, not by position."""
+    """Every input of every scene, set to a value other than its default
+    (the first the deck's guards accept), is spelled in the run's name and
+    read back by name, not by position."""
     specs = schema.specs(scene_name)
     assert all(s.kind in ("real", "int", "seed", "flag", "choice", "path")
                for s in specs.values())
     for name, spec in specs.items():
-        value = other_value(spec)
-        if value is None:
-            continue
-        try:
-            run = schema.Run.make(scene_name, {name: value})
-        except schema.ParameterError as err:
-            # a bound that names another input, or an engine the scene lacks
-            assert "${" in spec.lo + spec.hi or "runs on lammps only" in str(err), err
+        run, errors = None, []
+        for value in other_values(spec):
+            try:
+                run = schema.Run.make(scene_name, {name: value})
+                break
+            except schema.ParameterError as err:
+                errors.append(str(err))
+        if run is None:
+            # a bound that names another input, a deck's guard on another
+            # input's default, or an input of another engine's decks only
+            assert all("${" in spec.lo + spec.hi or "refuses these inputs" in e
+                       or "runs on lammps only" in e or "is not an input of scene" in e
+                       for e in errors), errors
             continue
         assert f"{name}{schema.KV}" in run.name
         parsed = schema.parse(scene_name, run.name)
@@ -45,28 +51,29 @@ def test_names_round_trip_for_every_scene(scene_name):
         assert schema.parse_name(run.name)[name] == dict(run.given)[name]
 
 
-def other_value(spec):
-    """A valid value other than the default, or None."""
+def other_values(spec):
+    """Valid values other than the default, nearest first."""
     if spec.kind == "path":
-        return None
+        return []
     if spec.kind == "choice":
-        others = [c for c in spec.choices if c != spec.default]
-        return others[0] if others else None
+        return [c for c in spec.choices if c != spec.default]
     if spec.kind == "flag":
-        return "1" if spec.default == "0" else "0"
+        return ["1" if spec.default == "0" else "0"]
     if spec.kind == "seed":
-        return "100003"
+        return ["100003"]
     lo = -1e9 if spec.lo.startswith("-") else float(spec.lo) if "$" not in spec.lo else 0
     hi = 1e9 if spec.hi == "inf" else float(spec.hi) if "$" not in spec.hi else 1e9
     base = float(spec.default) if spec.default else lo + 1
-    for candidate in (base * 1.5, base + 1, (lo + hi) / 2, lo + 0.5, hi - 0.5):
+    out = []
+    for candidate in (base * 1.1, base * 0.9, base * 1.5, base + 1, (lo + hi) / 2,
+                      lo + 0.5, hi - 0.5):
         if spec.kind == "int":
             candidate = float(round(candidate))
         ok_lo = candidate > lo if spec.lo_open else candidate >= lo
         ok_hi = candidate < hi if spec.hi_open else candidate <= hi
         if ok_lo and ok_hi and candidate != base:
-            return schema.format_number(candidate)
-    return None
+            out.append(schema.format_number(candidate))
+    return out
 
 
 def test_a_run_names_its_bed():
@@ -203,7 +210,7 @@ def test_a_figure_whose_runs_are_missing_is_rebuilt_with_them(workspace):
     for r in figures.runs(fig, {}):
         (r.path(workspace / "runs")).mkdir(parents=True, exist_ok=True)
         (r.path(workspace / "runs") / "done.json").write_text("{}")
-    assert build.with_missing_runs(chosen, str(workspace / "runs"), None,
+    assert build.with_missing_runs(chosen, str(workspace / "runs"),
                                    str(workspace / "figures")) == []
 
 

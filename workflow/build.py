@@ -1,26 +1,34 @@
 """The front door behind `make`: settings checked, targets named, Snakemake run.
 
-    python -m workflow.build TARGET... [--set "NAME=VALUE ..."] [--study FILE]
-        [--runs DIR] [--figures DIR] [--executor local|slurm] [--cores N]
-        [--dry-run] [--list] [-- SNAKEMAKE ARGS]
+    python -m workflow.build TARGET... [--from-make] [--set "NAME=VALUE ..."]
+        [--study FILE] [--runs DIR] [--figures DIR] [--executor local|slurm]
+        [--cores N] [--oversubscribe] [--dry-run] [--list] [-- SNAKEMAKE ARGS]
 
 TARGET is a figure (contact, settle, fig1, ..., speed_accuracy), a tier
 (figures: the paper's; studies; beverloo; fidelity; all), or one run,
-SCENE/NAME (e.g. hopper/a~7). --set takes settings as make passes them
-(MAKEOVERRIDES) and --study a study config file (YAML, the same names);
-the command line wins over the file. Every setting of every figure is
+SCENE/NAME (e.g. hopper/a~7). With --from-make the settings are the
+variables given on make's command line, read from the MAKEFLAGS make hands
+its recipes, and make's own (RUNS, FIGURES, EXECUTOR, CORES, STUDY, DRY_RUN,
+OVERSUBSCRIBE) come from the environment: no setting ever passes through a
+shell. --set takes settings as text (NAME=VALUE words) and --study a study
+config file (YAML, the same names); the command line wins over the file
+(workflow.figures: the precedence rule). Every setting of every figure is
 checked before Snakemake starts: an unknown name, a value out of its
-input's range, or a setting that changes none of the target's figures is
-refused in one line (workflow.figures). A figure under other than the
-default settings is built as figures/T/VARIANT.png, beside figures/T.png.
+input's range or refused by a deck's guard, or a setting that changes none
+of the target's figures is refused in one line. A figure under other than
+the default settings is built as figures/T/VARIANT.png, beside
+figures/T.png.
+
+Resources: CORES is `all` (this machine's) or a whole number >= 1; a run's
+NP may not exceed this machine's cores on a local build (MPI ranks that
+share a core busy-wait for each other) unless OVERSUBSCRIBE=1.
 
 Snakemake then makes every run that is missing or out of date (a changed
 deck, include or parameter: the rule's params) and the figures over them,
-on every core (or --cores N), locally or as SLURM jobs (--executor slurm:
-workflow/profiles/slurm). Its progress line ("N of M steps (P%) done")
-counts the whole build. A build that was killed leaves no finished-looking
-run behind (done.json is written last), and the next build redoes the
-runs that did not finish (--rerun-incomplete) and only those.
+locally or as SLURM jobs (--executor slurm: workflow/profiles/slurm). A
+build that was killed leaves no finished-looking run behind (done.json is
+written last), and the next build redoes the runs that did not finish
+(--rerun-incomplete) and only those.
 """
 from __future__ import annotations
 
@@ -38,16 +46,54 @@ SNAKEFILE = REPO / "workflow" / "Snakefile"
 PROFILES = REPO / "workflow" / "profiles"
 TIER_TARGETS = {"figures": ("paper",), "studies": ("studies",), "beverloo": ("beverloo",),
                 "fidelity": ("fidelity",), "all": figures.TIERS}
+# the file that marks a directory as a root of runs the workflow made
+# (make clean-runs removes nothing else)
+RUNS_MARKER = ".hm-runs"
 
 
 class BuildError(Exception):
     pass
 
 
+def machine_cores() -> int:
+    return len(os.sched_getaffinity(0))
+
+
 def settings_from(overrides: str, study: str | None) -> dict[str, str]:
-    raw = figures.read_study(study) if study else {}
-    raw.update(figures.parse_overrides(overrides))
-    return figures.canonical_settings(raw)
+    """The settings of a --set text and a study file (the text wins)."""
+    return figures.merged_settings(figures.parse_overrides(overrides),
+                                   figures.read_study(study) if study else {})
+
+
+def settings_from_make(environ) -> dict[str, str]:
+    """The settings given on make's command line (MAKEFLAGS) and in its
+    STUDY file; make's own variables are read apart (make_options)."""
+    given = {k: v for k, v in figures.parse_makeflags(environ.get("MAKEFLAGS", "")).items()
+             if k not in figures.MAKE_VARIABLES}
+    study = environ.get("STUDY") or None
+    return figures.merged_settings(given, figures.read_study(study) if study else {})
+
+
+def flag(name: str, text: str | None) -> bool:
+    """A make switch: empty or 0 is off, 1 on; anything else refused."""
+    text = (text or "").strip()
+    if text not in ("", "0", "1"):
+        raise BuildError(f"{name}={text!r}: give 1 (on) or 0 (off)")
+    return text == "1"
+
+
+def cores(text: str) -> str:
+    """CORES as Snakemake takes it: `all` or a whole number >= 1."""
+    text = str(text).strip()
+    if text == "all":
+        return text
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise BuildError(f"CORES={text!r}: give all or a whole number >= 1")
+    return str(n)
 
 
 def figure_targets(names: list[str], settings: dict[str, str],
@@ -79,12 +125,8 @@ def figure_targets(names: list[str], settings: dict[str, str],
     if unused:
         raise figures.SettingError(f"the setting {unused[0]} changes none of the figures "
                                    f"of {' '.join(names)}")
-    seen, unique = set(), []
-    for fig, variant in out:
-        if (fig.name, variant) not in seen:
-            seen.add((fig.name, variant))
-            unique.append((fig, variant))
-    return unique
+    unique = {(fig.name, variant): (fig, variant) for fig, variant in out}
+    return list(unique.values())
 
 
 def run_target(text: str, settings: dict[str, str]) -> schema.Run:
@@ -93,17 +135,18 @@ def run_target(text: str, settings: dict[str, str]) -> schema.Run:
     return run.with_params(**settings) if settings else run
 
 
-def figure_runs(fig: figures.Figure, variant: str, np_ranks: str | None) -> list[schema.Run]:
-    """The runs a figure rule reads (the Snakefile's inputs of a figure):
-    the variant's settings, with NP, which no figure name holds."""
-    settings = figures.parse_variant(fig, variant)
-    if np_ranks:
-        settings["np"] = str(np_ranks)
-    return figures.runs(fig, settings)
+def figure_manifest(fig: figures.Figure, variant: str) -> list[tuple[str, schema.Run]]:
+    """(role, run) of a figure rule: the variant's settings (NP is one)."""
+    return figures.manifest(fig, figures.parse_variant(fig, variant))
+
+
+def figure_runs(fig: figures.Figure, variant: str) -> list[schema.Run]:
+    """The runs a figure rule reads (the Snakefile's inputs of a figure)."""
+    return [run for _, run in figure_manifest(fig, variant)]
 
 
 def with_missing_runs(targets: list[tuple[figures.Figure, str]], runs_root: str,
-                      np_ranks: str | None, figures_dir: str) -> list[str]:
+                      figures_dir: str) -> list[str]:
     """The figure files to rebuild because some of their runs are missing.
     Snakemake leaves a figure whose file exists alone when its input runs
     are missing (nothing it reads is newer), so a fresh clone with the
@@ -111,9 +154,9 @@ def with_missing_runs(targets: list[tuple[figures.Figure, str]], runs_root: str,
     figure is forced, which makes its missing runs and reuses the others."""
     out = []
     for fig, variant in targets:
-        png = figures.stem(fig, variant, figures_dir).with_suffix(".png")
+        png = Path(f"{figures.stem(fig, variant, figures_dir)}.png")
         if png.exists() and any(not (r.path(runs_root) / "done.json").exists()
-                                for r in figure_runs(fig, variant, np_ranks)):
+                                for r in figure_runs(fig, variant)):
             out.append(str(png))
     return out
 
@@ -131,11 +174,39 @@ def forcing(extra: list[str], files: list[str]) -> list[str]:
     return extra + ["--forcerun", *files]
 
 
+def check_resources(runs: list[schema.Run], args) -> None:
+    """NP within this machine's cores on a local build (or OVERSUBSCRIBE)."""
+    if args.executor != "local" or args.oversubscribe:
+        return
+    have = machine_cores()
+    wide = max(runs, key=lambda r: r.np, default=None)
+    if wide is not None and wide.np > have:
+        raise BuildError(f"NP={wide.np} ({wide}) is more than the {have} cores of this "
+                         "machine: MPI ranks that share a core busy-wait for each other; "
+                         f"give NP <= {have}, or OVERSUBSCRIBE=1 to run it anyway")
+
+
+def check_writable(*dirs: str) -> None:
+    for d in dirs:
+        path = Path(d)
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise BuildError(f"{d}: cannot create it ({err.strerror})") from None
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise BuildError(f"{d}: not writable")
+
+
+def mark_runs_root(root: str) -> None:
+    marker = Path(root) / RUNS_MARKER
+    if not marker.exists():
+        marker.write_text("runs made by workflow/build.py; make clean-runs removes "
+                          "this directory\n")
+
+
 def snakemake_command(targets: list[str], args) -> list[str]:
     exe = shutil.which("snakemake", path=str(Path(sys.executable).parent)) or "snakemake"
     config = [f"runs={args.runs}", f"figures={args.figures}"]
-    if args.np:
-        config.append(f"np={args.np}")
     cmd = [exe, "--snakefile", str(SNAKEFILE), "--directory", str(REPO),
            "--rerun-incomplete", "--config", *config, "--cores", str(args.cores)]
     if args.executor == "slurm":
@@ -177,42 +248,85 @@ def clear_stale_lock(cmd: list[str], directory: Path) -> None:
     subprocess.run(unlock + ["--unlock"], check=False, capture_output=True)
 
 
-def main(argv=None) -> int:
+def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("targets", nargs="+")
-    parser.add_argument("--set", default="", help="NAME=VALUE ... as make passes them")
+    parser.add_argument("targets", nargs="*")
+    parser.add_argument("--run", action="store_true",
+                        help="the target is the run RUN=SCENE/NAME (make run)")
+    parser.add_argument("--runs-below", default=None,
+                        help="the runs go to RUNS/THIS (make bench)")
+    parser.add_argument("--from-make", action="store_true",
+                        help="settings from MAKEFLAGS, make's own variables from the environment")
+    parser.add_argument("--set", default="", help="NAME=VALUE ... settings as text")
     parser.add_argument("--study", default=None)
     parser.add_argument("--runs", default="runs")
     parser.add_argument("--figures", default="figures")
     parser.add_argument("--executor", default="local")
     parser.add_argument("--cores", default="all")
     parser.add_argument("--jobs", default="20", help="SLURM jobs at a time")
+    parser.add_argument("--oversubscribe", action="store_true")
     parser.add_argument("--dry-run", action="store_true")
     parser.add_argument("--list", action="store_true",
                         help="print the target files and exit")
     argv = sys.argv[1:] if argv is None else argv
+    extra = []
     if "--" in argv:
         cut = argv.index("--")
         argv, extra = argv[:cut], argv[cut + 1:]
-    else:
-        extra = []
     args = parser.parse_args(argv)
     args.snakemake = extra
+    return args
+
+
+def from_make(args, environ) -> dict[str, str]:
+    """Make's own variables into args; the settings of make's command line."""
+    args.runs = environ.get("RUNS") or args.runs
+    if args.run:
+        run = (environ.get("RUN") or "").strip()
+        if "/" not in run:
+            raise BuildError(f"make run: RUN={run!r}: give RUN=SCENE/NAME, e.g. RUN=hopper/a~7")
+        args.targets = [run]
+    args.figures = environ.get("FIGURES") or args.figures
+    args.executor = environ.get("EXECUTOR") or args.executor
+    args.cores = environ.get("CORES") or args.cores
+    args.dry_run = args.dry_run or flag("DRY_RUN", environ.get("DRY_RUN"))
+    args.oversubscribe = args.oversubscribe or flag("OVERSUBSCRIBE", environ.get("OVERSUBSCRIBE"))
+    return settings_from_make(environ)
+
+
+def plan_targets(args, settings: dict[str, str]) -> tuple[list[str], list[str]]:
+    """(target files, figures forced because runs are missing), checked."""
+    files, names, runs = [], [], []
+    for t in args.targets:
+        if "/" in t:
+            run = run_target(t, settings)
+            runs.append(run)
+            files.append(str(run.path(args.runs) / "done.json"))
+        else:
+            names.append(t)
+    forced = []
+    if names:
+        chosen = figure_targets(names, settings, args.figures)
+        files += [f"{figures.stem(fig, variant, args.figures)}.png" for fig, variant in chosen]
+        runs += [r for fig, variant in chosen for r in figure_runs(fig, variant)]
+        forced = with_missing_runs(chosen, args.runs, args.figures)
+    check_resources(runs, args)
+    return files, forced
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
     try:
-        settings = settings_from(args.set, args.study)
-        files, names = [], []
-        for t in args.targets:
-            if "/" in t:
-                files.append(str(run_target(t, settings).path(args.runs) / "done.json"))
-            else:
-                names.append(t)
-        args.np = settings.get("np")
-        forced = []
-        if names:
-            chosen = figure_targets(names, settings, args.figures)
-            files += [str(figures.stem(fig, variant, args.figures)) + ".png"
-                      for fig, variant in chosen]
-            forced = with_missing_runs(chosen, args.runs, args.np, args.figures)
+        settings = (from_make(args, os.environ) if args.from_make
+                    else settings_from(args.set, args.study))
+        if args.runs_below:
+            args.runs = str(Path(args.runs) / args.runs_below)
+        if not args.targets:
+            raise BuildError("no target: name a figure, a tier or SCENE/NAME")
+        args.cores = cores(args.cores)
+        files, forced = plan_targets(args, settings)
+        check_writable(args.runs, args.figures)
+        mark_runs_root(args.runs)
         args.snakemake = forcing(args.snakemake, forced)
         cmd = snakemake_command(files, args)
     except (figures.SettingError, schema.ParameterError, BuildError) as err:

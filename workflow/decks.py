@@ -38,6 +38,7 @@ RESERVED = ("engine", "decks")
 _VARIABLE = re.compile(r"^variable\s+(\S+)\s+(\S+)(?:\s+(.*))?$")
 _INCLUDE = re.compile(r"^include\s+(\S+)")
 _REFERENCE = re.compile(r"\$\{(\w+)\}|\$(\w)")
+_DECKS_FILE = re.compile(r"(\$\{decks\}/[^\s'\"]+)")
 
 
 @dataclass(frozen=True)
@@ -149,13 +150,20 @@ def _walk(deck: Path, engine: str | None, values: dict, seen: list[Path], found:
             for path in _include_paths(m.group(1), engine, values):
                 if path.resolve() not in seen:
                     _walk(path, engine, values, seen, found)
+        else:
+            # a file under decks/ the command reads (a mesh, a data file)
+            for ref in _DECKS_FILE.findall(command):
+                for path in _include_paths(ref, engine, values):
+                    if path.resolve() not in seen:
+                        seen.append(path.resolve())
 
 
 def scan(deck: Path, engine: str | None = None, values: dict | None = None
          ) -> tuple[dict[str, Declaration], list[Path]]:
     """(declarations by name, files read) of `deck` run on `engine` (None:
     either) with the input `values` given (they fix the includes whose names
-    depend on them)."""
+    depend on them). The files read are the deck, its includes and every
+    other file under decks/ a command names (${decks}/...: a mesh)."""
     found: dict[str, Declaration] = {}
     seen: list[Path] = []
     _walk(Path(deck), engine, dict(values or {}), seen, found)
@@ -209,5 +217,8 @@ def digest(deck: Path, engine: str, values: dict | None = None) -> str:
             label = str(path.relative_to(DECKS))
         except ValueError:
             label = path.name
-        h.update(label.encode() + b"\0" + commands(path.read_text()).encode() + b"\0")
+        # a deck or include by its commands; any other file by its bytes
+        body = commands(path.read_text()).encode() if path.suffix == ".in" else \
+            path.read_bytes()
+        h.update(label.encode() + b"\0" + body + b"\0")
     return h.hexdigest()[:16]

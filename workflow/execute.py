@@ -5,7 +5,8 @@
 NAME is the run's canonical name (workflow.schema); the run goes to
 RUNS/SCENE/NAME. Its parameters are checked, the run it starts from (its
 bed) must have finished (the workflow makes it first), params.json is
-written, and scripts/run.py runs the deck. A bad name or value, an
+written, and workflow/run.py runs the deck (a directory that holds another run
+is refused). A bad name or value, an
 unfinished bed or an engine failure ends in one line on stderr and a
 non-zero exit, never a traceback.
 
@@ -19,8 +20,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from scripts import run as runner
 from workflow import decks, schema
+from workflow import run as runner
 
 
 def digest(run: schema.Run) -> str:

@@ -1,26 +1,33 @@
 """Figures as rules over runs, and the settings a user gives them.
 
-Every figure target T is a module of scripts/ (FIGURE_MODULES) that defines
+Every figure target T has a plan module, workflow/plans/T.py, that defines
 
-    FIGURE = Figure("T", tier, plan, settings={...})
-    def plan(settings) -> list[Plan]   the runs T reads
-    def main(stem, rundirs)            reads them and plots (no engine)
+    FIGURE = Figure("T", tier, plan, script="scripts.T", settings={...})
+    def plan(settings) -> list[Plan]   the runs T reads, each under a role
 
-A Plan is a scene and its parameters (schema.Run.make's: own inputs by name,
-the bed's as `bed.NAME`), and the names the figure pins: inputs a user's
-setting must not change for this run (the lattice bed of fig3 stays
-monodisperse when PD is set for its disordered bed).
+and a figure script (scripts/, FIGURE.script) that receives those runs by
+role, reads them and plots (no engine). A Plan is a scene and its
+parameters (schema.Run.make's: own inputs by name, the bed's as
+`bed.NAME`), the role the figure reads it under, and the names the figure
+pins: inputs a user's setting must not change for this run (the lattice bed
+of fig3 stays monodisperse when PD is set for its disordered bed).
 
-Settings. A user sets any input of a figure's runs by its deck name (D=0.025,
-overlap_tol=0.02, bed.seed=...), by one of the make-style aliases below
-(E, G, SIDE, MU, PD, SEED, ...), or a figure-level setting its FIGURE lists
-(HOLES="8 15"). A deck-input setting changes every run of the figure that
-has that input, and for a run that starts from a bed an input only the bed
-has (side, seed, kT, dispersity) changes its bed; pinned inputs stay. A
-setting that changes no run of a figure is refused, as is an unknown name,
-before anything runs. With the defaults a figure is written to
-figures/T.png and .json; with any other setting beside it, as
-figures/T/KEY~VALUE_....png (lists joined by +), never over it.
+Settings. A user sets any input of a figure's runs by its deck name
+(D=0.025, overlap_tol=0.02, bed.seed=...), by one of the make-style
+aliases below (E, G, SIDE, MU, PD, SEED, ...), or a figure-level setting
+its FIGURE lists (HOLES="8 15"). One precedence rule: within one source (the
+command line, a study file) a name and an alias of it that give different
+values are refused, whatever their order; the command line beats a study
+file; equal values in other spellings (0.9, 0.90) are one value and name one
+run and one figure. A deck-input setting changes every run of the figure
+that has that input (for a run that starts from a bed, an input only the
+bed has changes its bed); pinned inputs stay. A figure-level setting and the
+deck input it expands to (FIGURE.expands: HOLES sets a) cannot both be
+given; a setting that changes no run, or one that makes two of a figure's
+runs the same, is refused; so is an unknown name, before anything runs. With
+the defaults a figure is written to figures/T.png and .json; with any other
+setting (NP too: the runs differ) beside it, as figures/T/KEY~VALUE_....png
+(lists joined by +), never over it.
 """
 from __future__ import annotations
 
@@ -34,27 +41,24 @@ from workflow import schema
 
 REPO = Path(__file__).resolve().parent.parent
 TIERS = ("paper", "studies", "beverloo", "fidelity")   # and bench, apart
-FIGURE_MODULES = (
-    "scripts.fig_contact", "scripts.fig_settle", "scripts.fig1", "scripts.fig3",
-    "scripts.fig4", "scripts.fig5", "scripts.fig6", "scripts.fig7",
-    "scripts.onset", "scripts.clogging", "scripts.speed_accuracy",
-    "scripts.stability_map", "scripts.beverloo", "scripts.silo_depth", "scripts.paper_table",
-    "scripts.bench",
-)
 LIST_SEP = "+"
+# a figure's runs at most: a bigger plan is refused before it is made
+MAX_RUNS = 5000
+# a figure variant's file name at most (most file systems allow 255 bytes)
+MAX_NAME = 200
 
 # make-style names of deck inputs (one name may set two inputs)
 ALIASES = {
-    "ENGINE": ("engine",), "NP": ("np",), "E": ("e",), "G": ("g",), "KT": ("kT",),
-    "SIDE": ("side",), "SEED": ("seed",), "MU": ("mu", "mu_wall"), "MU_WALL": ("mu_wall",),
-    "PD": ("dispersity",), "A": ("A_D",), "OMEGA": ("omega",), "FLOOR": ("floor",),
-    "H": ("H",), "T_RUN": ("t_run",), "T_MAX": ("t_max",), "OVERLAP_TOL": ("overlap_tol",),
-    "SPC": ("steps_per_contact",), "STEPS_PER_CONTACT": ("steps_per_contact",),
+    "ENGINE": ("engine",), "NP": ("np",), "E": ("e",), "E_T": ("e_t",), "G": ("g",),
+    "KT": ("kT",), "SIDE": ("side",), "SEED": ("seed",), "MU": ("mu", "mu_wall"),
+    "MU_WALL": ("mu_wall",), "PD": ("dispersity",), "A": ("A_D",), "OMEGA": ("omega",),
+    "FLOOR": ("floor",), "H": ("H",), "T_RUN": ("t_run",), "T_MAX": ("t_max",),
+    "OVERLAP_TOL": ("overlap_tol",), "SPC": ("steps_per_contact",),
+    "STEPS_PER_CONTACT": ("steps_per_contact",),
 }
-# make's own variables, which are no settings
+# make's own variables, which are no settings (Makefile)
 MAKE_VARIABLES = ("RUNS", "FIGURES", "EXECUTOR", "CORES", "STUDY", "PYTEST_ARGS",
-                  "DRY_RUN", "PYTEST_MARK", "TIER_ORDER", "RUN")
-
+                  "DRY_RUN", "TIER_ORDER", "RUN", "OVERSUBSCRIBE")
 
 # a plan's pins: every setting but NP leaves this run alone
 ALL_PINNED = frozenset({"*"})
@@ -70,54 +74,63 @@ class UnusedSetting(SettingError):
 
 @dataclass(frozen=True)
 class Plan:
-    """One run a figure reads."""
+    """One run a figure reads, and the role it reads it under."""
 
     scene: str
     params: dict = field(default_factory=dict)
     pinned: frozenset = frozenset()
+    role: str = ""
 
 
 @dataclass(frozen=True)
 class Figure:
-    """A figure target: its name, tier, its runs, and the figure-level
-    settings it takes with their defaults (lists as tuples)."""
+    """A figure target: its name, tier, its runs, the figure-level settings
+    it takes with their defaults (lists as tuples), the deck inputs each of
+    them sets (expands), their largest values or lengths (limits), what its
+    script must know of the plan and the decks (facts(settings) -> dict),
+    and the measurement each of its runs gets as a job of its own
+    (summary: "module.function" of analysis/, called with the run directory
+    and the facts)."""
 
     name: str
     tier: str
     plan: Callable[[dict], list]
     settings: dict = field(default_factory=dict)
-    module: str = ""
+    script: str = ""
     description: str = ""
+    expands: dict = field(default_factory=dict)
+    limits: dict = field(default_factory=dict)
+    facts: Callable[[dict], dict] | None = None
+    summary: str = ""
 
-    def script(self) -> Path:
-        return REPO / (self.module.replace(".", "/") + ".py")
-
-
-def registry() -> dict[str, Figure]:
-    out = {}
-    for mod in FIGURE_MODULES:
-        fig = importlib.import_module(mod).FIGURE
-        out[fig.name] = Figure(fig.name, fig.tier, fig.plan, fig.settings, mod,
-                               fig.description)
-    return out
+    def script_path(self) -> Path:
+        return REPO / (self.script.replace(".", "/") + ".py")
 
 
 _REGISTRY: dict | None = None
 
 
-def figure(name: str) -> Figure:
+def _registry() -> dict[str, Figure]:
     global _REGISTRY
     if _REGISTRY is None:
-        _REGISTRY = registry()
-    if name not in _REGISTRY:
-        raise SettingError(f"unknown figure {name!r}: choose one of {', '.join(_REGISTRY)}")
-    return _REGISTRY[name]
+        from workflow import plans
+        _REGISTRY = {}
+        for name in plans.FIGURES:
+            fig = importlib.import_module(f"workflow.plans.{name}").FIGURE
+            _REGISTRY[fig.name] = fig
+    return _REGISTRY
+
+
+def figure(name: str) -> Figure:
+    registry = _registry()
+    if name not in registry:
+        raise SettingError(f"unknown figure {name!r}: choose one of {', '.join(registry)}")
+    return registry[name]
 
 
 def names() -> list[str]:
     """Every figure target, in the registry's order."""
-    figure("settle")
-    return list(_REGISTRY)
+    return list(_registry())
 
 
 def figures_of(tier: str) -> list[Figure]:
@@ -137,31 +150,74 @@ def taken(fig: Figure, settings: dict[str, str]) -> dict[str, str]:
 
 
 # ---- settings ------------------------------------------------------------------
-def canonical_settings(raw: dict[str, str]) -> dict[str, str]:
-    """Settings by the deck's names (aliases expanded; MU sets mu_wall too
-    unless MU_WALL or mu_wall is given), values as text; make's own
-    variables dropped. Lists are written with spaces or + between items."""
-    out: dict[str, str] = {}
-    explicit = {k for k in raw if k not in ALIASES}
+def _spec_of(name: str) -> schema.Spec | None:
+    base = name[len(schema.UPSTREAM_PREFIX):] if name.startswith(schema.UPSTREAM_PREFIX) \
+        else name
+    for scene_name in schema.SCENES:
+        spec = schema.specs(scene_name).get(base)
+        if spec is not None:
+            return spec
+    return None
+
+
+def canonical_value(name: str, text: str) -> str:
+    """A setting's value in one spelling: numbers of a numeric input (and
+    every word of a list) as schema.format_number writes them, so that 0.9
+    and 0.90 name the same run and figure; anything else as given."""
+    words = " ".join(str(text).replace(LIST_SEP, " ").split()).split(" ")
+    spec = _spec_of(name)
+    if spec is not None and spec.kind in ("choice", "path"):
+        return " ".join(words)
+    out = []
+    for w in words:
+        try:
+            number = float(w)
+            out.append(schema.format_number(number) if number == number and abs(number)
+                       != float("inf") else w)
+        except ValueError:
+            out.append(w)
+    return " ".join(out)
+
+
+def _deck_names(key: str, raw: dict) -> tuple[str, ...]:
+    """The deck inputs (or figure setting) a key of a source sets."""
     inputs = all_inputs()
+    if key in ALIASES:
+        if key == "MU" and ("MU_WALL" in raw or "mu_wall" in raw):
+            return ("mu",)        # MU sets mu_wall too unless mu_wall is given
+        return ALIASES[key]
+    # HOLES, SEEDS, ...: a figure-level setting's make-style name
+    if key.isupper() and len(key) > 1 and key not in inputs:
+        return (key.lower(),)
+    return (key,)
+
+
+def canonical_settings(raw: dict[str, str], source: str = "the command line") -> dict[str, str]:
+    """The settings of one source by the deck's names (aliases expanded),
+    values in one spelling. Two keys of the source that set one name to
+    different values are refused, whatever their order; make's own
+    variables are refused here (make reads them itself)."""
+    out: dict[str, str] = {}
+    origin: dict[str, str] = {}
     for key, value in raw.items():
         if key in MAKE_VARIABLES:
-            continue
-        value = str(value).strip()
-        # HOLES, SEEDS, ...: a figure-level setting's make-style name
-        plain = key.lower() if (key.isupper() and len(key) > 1 and key not in inputs
-                                and key not in ALIASES) else key
-        names = ALIASES.get(key, (plain,))
-        if key == "MU" and ("MU_WALL" in raw or "mu_wall" in raw):
-            names = ("mu",)
-        for name in names:
-            if name in out and out[name] != value and (name in explicit) == (key in explicit):
-                raise SettingError(f"{key}={value}: {name} is given twice "
-                                   f"({out[name]} and {value})")
-            if name in out and name in explicit and key not in explicit:
-                continue        # the deck name beats an alias
-            out[name] = " ".join(value.replace(LIST_SEP, " ").split())
+            raise SettingError(f"{key} in {source}: {key} is make's own variable, not a "
+                               f"setting of the runs; give it on the make command line")
+        for name in _deck_names(key, raw):
+            text = canonical_value(name, value)
+            if name in out and out[name] != text:
+                raise SettingError(
+                    f"{origin[name]}={raw[origin[name]]} and {key}={value} in {source} both "
+                    f"set {name}, to different values: give one of them")
+            out[name], origin[name] = text, key
     return out
+
+
+def merged_settings(command_line: dict[str, str], study: dict[str, str]) -> dict[str, str]:
+    """The settings of a study file and of the command line: the command
+    line wins."""
+    return {**canonical_settings(study, "the study file"),
+            **canonical_settings(command_line, "the command line")}
 
 
 def all_inputs() -> set[str]:
@@ -176,7 +232,11 @@ def parse_overrides(text: str) -> dict[str, str]:
     """NAME=VALUE words as make passes its command line (MAKEOVERRIDES:
     spaces inside a value escaped with a backslash)."""
     out = {}
-    for word in shlex.split(text or ""):
+    try:
+        words = shlex.split(text or "")
+    except ValueError as err:
+        raise SettingError(f"cannot read the settings {text!r}: {err}") from None
+    for word in words:
         name, sep, value = word.partition("=")
         if not sep or not name:
             raise SettingError(f"cannot read the setting {word!r}: expected NAME=VALUE")
@@ -184,17 +244,60 @@ def parse_overrides(text: str) -> dict[str, str]:
     return out
 
 
+def parse_makeflags(text: str) -> dict[str, str]:
+    """The variables given on make's command line, from the MAKEFLAGS make
+    hands its recipes (after ` -- `: NAME=VALUE words, a space or backslash
+    inside a value escaped with a backslash). No shell ever reads them."""
+    _, sep, assignments = (text or "").partition(" -- ")
+    if not sep:
+        assignments = text if text and "=" in text.split(" ", 1)[0] else ""
+    words, word, escaped = [], "", False
+    for ch in assignments:
+        if escaped:
+            word, escaped = word + ch, False
+        elif ch == "\\":
+            escaped = True
+        elif ch == " ":
+            if word:
+                words.append(word)
+            word = ""
+        else:
+            word += ch
+    if word:
+        words.append(word)
+    out = {}
+    for w in words:
+        name, _, value = w.partition("=")
+        out[name] = value
+    return out
+
+
 def read_study(path: str | Path) -> dict[str, str]:
-    """A study config file: YAML, a mapping of setting names to values
-    (a list for a figure-level list)."""
+    """A study config file: YAML, a mapping of setting names to values (a
+    list for a figure-level list). A key given twice, a file that is not
+    UTF-8 text, or one that is not a mapping is refused."""
     import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    def mapping(loader, node):
+        keys = [loader.construct_object(k) for k, _ in node.value]
+        twice = sorted({str(k) for k in keys if keys.count(k) > 1})
+        if twice:
+            raise SettingError(f"STUDY={path}: {twice[0]} is given twice")
+        return loader.construct_mapping(node)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
     path = Path(path)
     if not path.is_file():
         raise SettingError(f"STUDY={path}: no such file")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yaml.load(path.read_bytes().decode("utf-8"), Loader=Loader) or {}
+    except UnicodeDecodeError as err:
+        raise SettingError(f"STUDY={path}: not UTF-8 text (byte {err.start})") from None
     except yaml.YAMLError as err:
-        raise SettingError(f"STUDY={path}: not YAML ({err})") from None
+        raise SettingError(f"STUDY={path}: not YAML ({str(err).splitlines()[0]})") from None
     if not isinstance(data, dict):
         raise SettingError(f"STUDY={path}: expected a mapping of settings to values")
     return {str(k): " ".join(map(str, v)) if isinstance(v, (list, tuple)) else str(v)
@@ -203,7 +306,7 @@ def read_study(path: str | Path) -> dict[str, str]:
 
 def _figure_value(fig: Figure, name: str, text: str):
     """A figure-level setting's value, of its default's type (a tuple for a
-    list)."""
+    list), within its limit."""
     default = fig.settings[name]
     is_list = isinstance(default, tuple)
     kind = (type(default[0]) if default else str) if is_list else type(default)
@@ -226,6 +329,15 @@ def _figure_value(fig: Figure, name: str, text: str):
     if not values or (not is_list and len(values) != 1):
         raise SettingError(f"{name}={text!r}: expected "
                            + ("at least one value" if is_list else "one value"))
+    twice = sorted({v for v in values if values.count(v) > 1}) if is_list else []
+    if twice:
+        raise SettingError(f"{name}={text}: {_fmt(twice[0])} is given twice (one run per "
+                           "value)")
+    limit = fig.limits.get(name)
+    size = len(values) if is_list else values[0]
+    if limit is not None and size > limit:
+        raise SettingError(f"{name}={text}: {fig.name} takes at most {limit}"
+                           + (" values" if is_list else ""))
     return values if is_list else values[0]
 
 
@@ -241,24 +353,62 @@ def resolve_settings(fig: Figure, settings: dict[str, str]) -> dict:
     return out
 
 
-def runs(fig: Figure, settings: dict[str, str]) -> list[schema.Run]:
-    """The runs of `fig` under the user's settings, checked (every value
-    against its input's range, every setting used by some run)."""
+def _check_expands(fig: Figure, deck_settings: dict) -> None:
+    for setting, inputs in fig.expands.items():
+        for name in inputs:
+            if name in deck_settings:
+                raise SettingError(
+                    f"{fig.name}: {name} is set by its setting {setting.upper()} "
+                    f"(one run per value); give {setting.upper()}={deck_settings[name]} "
+                    f"instead of {name}")
+
+
+def manifest(fig: Figure, settings: dict[str, str]) -> list[tuple[str, schema.Run]]:
+    """(role, run) of every run of `fig` under the user's settings, checked:
+    every value against its input's range and the decks' guards, every
+    setting used by some run, no two distinct runs made one."""
     resolved = resolve_settings(fig, settings)
     deck_settings = {k: v for k, v in settings.items() if k not in fig.settings}
+    _check_expands(fig, deck_settings)
+    plans = fig.plan(resolved)
+    if len(plans) > MAX_RUNS:
+        raise SettingError(f"{fig.name}: these settings plan {len(plans)} runs, more than "
+                           f"{MAX_RUNS} in one figure: fewer SEEDS or values")
     used: set[str] = set()
     out = []
     try:
-        for plan in fig.plan(resolved):
-            out.append(apply(plan, deck_settings, used))
+        for plan in plans:
+            out.append((plan.role, apply(plan, deck_settings, used)))
     except schema.ParameterError as err:
         raise SettingError(f"{fig.name}: {err}") from None
     unused = sorted(set(deck_settings) - used)
     if unused:
         takes = sorted(set(fig.settings) | _inputs_of(fig, resolved))
         raise UnusedSetting(f"{fig.name}: the setting {unused[0]} changes none of its runs "
-                           f"(it takes: {', '.join(takes)})")
+                            f"(it takes: {', '.join(takes)})")
+    _check_distinct(fig, plans, out, deck_settings)
     return out
+
+
+def _check_distinct(fig: Figure, plans: list, out: list, deck_settings: dict) -> None:
+    """Settings that make two runs the figure plans apart one and the same
+    (fig6 with a=8 for every hole) are refused."""
+    if not deck_settings:
+        return
+    apart = {}
+    for plan, (_, run) in zip(plans, out):
+        key = (plan.scene, tuple(sorted((k, str(v)) for k, v in plan.params.items())))
+        apart.setdefault(run, set()).add(key)
+    merged = next((run for run, keys in apart.items() if len(keys) > 1), None)
+    if merged is not None:
+        raise SettingError(f"{fig.name}: the settings {', '.join(sorted(deck_settings))} make "
+                           f"{len(apart[merged])} of its runs one ({merged}): the figure "
+                           "compares them; leave that input to the figure")
+
+
+def runs(fig: Figure, settings: dict[str, str]) -> list[schema.Run]:
+    """The runs of `fig` under the user's settings, checked (manifest)."""
+    return [run for _, run in manifest(fig, settings)]
 
 
 def _inputs_of(fig: Figure, resolved: dict) -> set[str]:
@@ -277,6 +427,14 @@ def _inputs_of(fig: Figure, resolved: dict) -> set[str]:
 def default_run(name: str, k: int = 0) -> schema.Run:
     """Run k of figure `name` at the defaults (what its plan names first)."""
     return runs(figure(name), {})[k]
+
+
+def role_run(name: str, role: str) -> schema.Run:
+    """The run figure `name` reads under `role` at the defaults."""
+    for r, run in manifest(figure(name), {}):
+        if r == role:
+            return run
+    raise SettingError(f"figure {name} has no role {role!r}")
 
 
 def apply(plan: Plan, deck_settings: dict[str, str], used: set) -> schema.Run:
@@ -307,13 +465,10 @@ def apply(plan: Plan, deck_settings: dict[str, str], used: set) -> schema.Run:
 def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     """'' for the default figure, else the canonical KEY~VALUE_... name of
     the settings that change it (settings that leave every run as it is are
-    left out, and NP: the number of ranks changes how the runs are made,
-    not what the figure shows, so NP=2 rebuilds the figure in its place)."""
+    left out). NP is one of them: runs on other ranks are other runs."""
     default_runs = runs(fig, {})
     kept = {}
     for name, text in sorted(settings.items()):
-        if name == "np":        # ranks change how a figure is made, not what it shows
-            continue
         alone = runs(fig, {name: text})
         if alone != default_runs or (name in fig.settings and
                                      resolve_settings(fig, {name: text})[name]
@@ -327,11 +482,16 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
             value = resolve_settings(fig, {name: text})[name]
             text = LIST_SEP.join(map(_fmt, value)) if isinstance(value, tuple) else _fmt(value)
         else:
-            text = LIST_SEP.join(text.split())
-        if "/" in text or schema.SEP in text.replace(LIST_SEP, ""):
+            text = LIST_SEP.join(canonical_value(name, text).split())
+        if "/" in text or schema.SEP in text.replace(LIST_SEP, "") or "\0" in text:
             raise SettingError(f"{name}={text!r}: a setting's value may hold no / or _")
         parts.append(f"{name}{schema.KV}{text}")
-    return schema.SEP.join(parts)
+    name = schema.SEP.join(parts)
+    if len(name.encode()) > MAX_NAME:
+        raise SettingError(f"{fig.name}: these settings spell a figure name of "
+                           f"{len(name.encode())} characters ({name[:40]}...), more than "
+                           f"{MAX_NAME}: give fewer values in one figure")
+    return name
 
 
 def parse_variant(fig: Figure, variant: str) -> dict[str, str]:
@@ -349,3 +509,9 @@ def stem(fig: Figure, variant: str, figures_dir: str | Path = "figures") -> Path
     """figures/T (default) or figures/T/VARIANT, without a suffix."""
     root = Path(figures_dir)
     return root / fig.name if not variant else root / fig.name / variant
+
+
+def facts(fig: Figure, settings: dict[str, str]) -> dict:
+    """What the figure's script and measurements must know of its plan and
+    the decks, under these settings."""
+    return fig.facts(resolve_settings(fig, settings)) if fig.facts else {}

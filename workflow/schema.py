@@ -37,9 +37,13 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from workflow import decks
+from workflow import decks, guards
 
-ENGINES = ("lammps", "liggghts")
+# the soft-disk (DEM) engines; the event-driven hard-disk engine is edmd
+SOFT_ENGINES = ("lammps", "liggghts")
+ENGINES = SOFT_ENGINES
+# the engines' whole numbers (counts, steps, seeds) are 32-bit
+INT_MAX = 2147483647
 DEFAULT_NAME = "default"
 SEP, KV, UPSTREAM_PREFIX = "_", "~", "bed."
 
@@ -102,7 +106,8 @@ class Spec:
             lo = "(" if self.lo_open else "["
             hi = ")" if self.hi_open else "]"
             what = "a whole number" if self.kind == "int" else "a number"
-            return f"{what} in {lo}{self.lo}, {self.hi}{hi}{unit}"
+            lo_text, hi_text = (re.sub(r"\$\{(\w+)\}", r"\1", b) for b in (self.lo, self.hi))
+            return f"{what} in {lo}{lo_text}, {hi_text}{hi}{unit}"
         if self.kind == "seed":
             return "a whole number >= 1 (on LIGGGHTS a prime > 10000)"
         if self.kind == "flag":
@@ -143,6 +148,9 @@ class Spec:
             if not number.is_integer():
                 raise ParameterError(bad)
             number = int(number)
+            if abs(number) > INT_MAX:
+                raise ParameterError(f"{self.name} = {text} is out of range: the engines' "
+                                     f"whole numbers are 32-bit, at most {INT_MAX}")
             if self.kind == "flag" and number not in (0, 1):
                 raise ParameterError(bad)
             if self.kind == "seed":
@@ -187,14 +195,14 @@ def _is_prime(n: int) -> bool:
     return True
 
 
-# the runner's own inputs (scripts/run.py): which engine, how many ranks
+# the runner's own inputs (workflow/run.py): which engine, how many ranks
 RUNNER_INPUTS = {
-    "engine": Spec("engine", "choice", ENGINES[0], choices=ENGINES, source="scripts/run.py"),
+    "engine": Spec("engine", "choice", ENGINES[0], choices=ENGINES, source="workflow/run.py"),
     "np": Spec("np", "int", "1", "1", "inf", False, True, unit="MPI ranks",
-               source="scripts/run.py"),
+               source="workflow/run.py"),
     # 1: an engine failure is the run's result, recorded in done.json (the
     # sweeps that map where runs fail), not an error of the build
-    "record_failure": Spec("record_failure", "flag", "0", source="scripts/run.py"),
+    "record_failure": Spec("record_failure", "flag", "0", source="workflow/run.py"),
 }
 
 
@@ -274,15 +282,11 @@ def resolve(specs_: dict[str, Spec], given: dict[str, str], engine: str) -> dict
         raise ParameterError(f"unknown input {unknown[0]!r}: not an input of this scene "
                              f"(its inputs: {', '.join(sorted(specs_))})")
     values = {k: given.get(k, s.default) for k, s in specs_.items()}
-    # numbers first without cross-bounds, so that a bound can be resolved
+    # numbers first without cross-bounds (a bound naming another input is
+    # not judged without its value), so that a bound can be resolved
     out = dict(values)
     for k in given:
-        spec = specs_[k]
-        plain = Spec(spec.name, spec.kind, spec.default,
-                     spec.lo if "$" not in spec.lo else "-inf",
-                     spec.hi if "$" not in spec.hi else "inf",
-                     spec.lo_open, spec.hi_open, spec.choices, spec.unit, spec.source, spec.why)
-        out[k] = plain.check(given[k], engine=engine)
+        out[k] = specs_[k].check(given[k], {}, engine)
     for k in given:
         if "$" in specs_[k].lo + specs_[k].hi:
             out[k] = specs_[k].check(out[k], out, engine)
@@ -353,7 +357,19 @@ class Run:
         run = cls(scene_name, given, upstream_given, values)
         if s.upstream:
             run.upstream()        # checks the inherited values against its deck
+        run.check_guards()
         return run
+
+    def check_guards(self) -> None:
+        """The deck's own guards on these values, before any engine starts
+        (workflow.guards); a run that records its failure (a sweep mapping
+        where runs fail) is refused by its runner instead, which records it."""
+        if self.record_failure:
+            return
+        deck_values = {k: v for k, v in self.values.items() if k not in RUNNER_INPUTS}
+        found = guards.refusal(self.deck, self.engine, deck_values)
+        if found is not None:
+            raise ParameterError(f"{self.deck.name} refuses these inputs: {found.message}")
 
     # -- naming
     @property

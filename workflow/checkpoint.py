@@ -14,7 +14,7 @@ module reads:
                                                 column) to cut back to T
     variable ck_...    index VALUE        the deck's own counters
 
-The runner (scripts/run.py) calls `prepare` before it starts the engine:
+The runner (workflow/run.py) calls `prepare` before it starts the engine:
 when the directory holds a checkpoint of the same deck, engine and
 variables (attempt.json), the outputs are cut back to the checkpoint (what
 the killed run wrote after it would be written again) and the run resumes

@@ -1,7 +1,7 @@
 """Run one deck on one engine in its own run directory.
 
-    python scripts/run.py DECK RUNDIR [--engine lammps|liggghts] [--np N]
-                          [-v NAME VALUE ...] [--require PATH ...] [--quiet]
+    python -m workflow.run DECK RUNDIR [--engine lammps|liggghts] [--np N]
+                          [-v NAME VALUE ...] [--require PATH ...] [--replace] [--quiet]
 
 ENGINE and NP default to the environment variables of the same names
 (lammps, 1). The engine runs with RUNDIR as its working directory, so its
@@ -17,14 +17,20 @@ every -v NAME must be an input the deck or its includes declare (a
 (workflow.schema); a path input is read relative to the caller's directory;
 a settled bed (-v bed FILE) must have been written by the same engine, with
 velocities, with disks of the run's diameter D, by a settling run that came
-to rest (unless allow_unsettled_bed 1). Then the runner takes an exclusive
-lock on RUNDIR (RUNDIR/.lock): a second runner in the same directory is
-refused and told who holds it. Under the lock it clears the outputs of any
-earlier run in RUNDIR (a directory holding other files is refused, not
-cleared), writes params.json when the workflow gives it, and starts.
+to rest (unless allow_unsettled_bed 1); and the deck's own guards are
+evaluated on the values (workflow.guards), so that a guard that would stop
+the engine refuses the run before it starts (a run with record_failure 1,
+the sweeps that map where runs fail, records the refusal in done.json as
+`refused` instead). Then the runner takes an exclusive lock on RUNDIR
+(RUNDIR/.lock): a second runner in the same directory is refused and told
+who holds it. Under the lock it clears the outputs of an earlier attempt at
+the same run (same deck and variables, or the workflow's same run name); a
+directory that holds another run is refused unless --replace is given, and
+one holding files that are no run's is refused, never cleared. It writes
+params.json when the workflow gives it, and starts.
 
 A killed run resumes from its checkpoint, if its deck writes one and it is
-run again with the same deck, engine and variables (scripts/checkpoint.py;
+run again with the same deck, engine and variables (workflow/checkpoint.py;
 done.json then records `resumed_from`). A run counts as finished only when
 RUNDIR/done.json exists. It is written (atomically) only after the engine
 exited cleanly, so a killed or failed run is never taken for a finished one
@@ -50,10 +56,11 @@ import socket
 import subprocess
 import sys
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from scripts import checkpoint
-from workflow import decks, schema
+from workflow import checkpoint
+from workflow import decks, guards, schema
 
 REPO = Path(__file__).resolve().parent.parent
 DECKS = REPO / "decks"
@@ -176,6 +183,18 @@ def check_variables(deck: Path, engine: str, variables: dict[str, str]) -> dict[
     if "bed" in out and declared.get("bed") and declared["bed"].annotation == "path":
         check_bed(Path(out["bed"]), engine, values, out)
     return out
+
+
+def guard_refusal(deck: Path, engine: str, variables: dict[str, str]) -> str | None:
+    """The message of the deck's first guard that refuses these variables
+    (checked by check_variables first), judged before the engine starts
+    (workflow.guards), or None."""
+    declared = decks.inputs(deck, engine)
+    specs = {k: schema.Spec.from_declaration(d) for k, d in declared.items() if d.annotation}
+    values = schema.resolve(specs, {k: v for k, v in variables.items() if k in specs}, engine)
+    values.update({k: v for k, v in variables.items() if k not in specs})
+    found = guards.refusal(deck, engine, values)
+    return None if found is None else found.message
 
 
 def check_bed(bed: Path, engine: str, values: dict, given: dict) -> None:
@@ -367,7 +386,7 @@ def refusal(errors: list[str]) -> str | None:
 def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         variables: dict[str, str] | None = None,
         requires: list[Path] = (), echo=print, params: dict | None = None,
-        record_failure: bool = False) -> dict:
+        record_failure: bool = False, replace: bool = False) -> dict:
     """Run `deck` in `rundir`; return the done.json record, or raise RunError.
 
     `echo` receives the progress: the deck's tagged lines (CONTACT MODEL:,
@@ -376,31 +395,119 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
     RUNDIR/screen.log. The engine's exit status, its error lines and the
     rundir are in the RunError message. `params` (the workflow's record of
     the run) is written to RUNDIR/params.json before the engine starts.
-    With record_failure, an engine that fails is a finished measurement
-    (a sweep that maps where runs fail): done.json records the failure.
+    With record_failure, an engine that fails, or a deck's guard that
+    refuses the input, is a finished measurement (a sweep that maps where
+    runs fail): done.json records the failure (`failed`; a guard's refusal
+    also as `refused`, its message). `replace` lets the run replace another
+    run's outputs in RUNDIR.
     """
     variables = {k: str(v) for k, v in (variables or {}).items()}
     deck = Path(deck).resolve()
     validate(engine, np_ranks, deck, [Path(p) for p in requires])
     variables = check_variables(deck, engine, variables)
+    refused = guard_refusal(deck, engine, variables)
+    if refused and not record_failure:
+        raise RunError(f"{deck.name} refused its input: {refused}")
     rundir = Path(rundir).absolute()
     prepare_rundir(rundir)
     with RunLock(rundir):
         refuse_if_engine_alive(rundir)
-        (rundir / DONE).unlink(missing_ok=True)
         signature = {"deck": str(deck), "engine": engine, "variables": variables}
+        if not replace:
+            refuse_another_run(rundir, signature, params)
+        (rundir / DONE).unlink(missing_ok=True)
         if not checkpoint.resumable(rundir, signature):
             clear_outputs(rundir)
         # a killed run of the same deck, engine and variables that left a
-        # checkpoint goes on from it (scripts/checkpoint.py)
+        # checkpoint goes on from it (workflow/checkpoint.py)
         resumed = checkpoint.prepare(rundir, signature)
         if params is not None:
             write_json_atomic(rundir / PARAMS, params)
-        return _launch(deck, rundir, engine, np_ranks, variables, echo, resumed,
-                       record_failure)
+        if refused:
+            return finish(rundir, deck, engine, np_ranks, variables, None,
+                          Outcome(refused=refused))
+        outcome = _launch(deck, rundir, engine, np_ranks, variables, echo, resumed)
+        if outcome.failure(deck, engine, rundir) and not record_failure:
+            raise RunError(outcome.failure(deck, engine, rundir))
+        return finish(rundir, deck, engine, np_ranks, variables, resumed, outcome)
 
 
-def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed, record_failure):
+def refuse_another_run(rundir: Path, signature: dict, params: dict | None) -> None:
+    """RunError if RUNDIR holds the record of another run than this one: a
+    params.json of another scene or name (the workflow's), or a done.json of
+    another deck, engine or variables. A rerun of the same run replaces its
+    own outputs; another run's are never wiped without --replace."""
+    if params is not None and (rundir / PARAMS).is_file():
+        try:
+            old = json.loads((rundir / PARAMS).read_text())
+        except json.JSONDecodeError:
+            old = {}
+        mine, theirs = (params.get("scene"), params.get("name")), \
+            (old.get("scene"), old.get("name"))
+        if None not in theirs and theirs != mine:
+            raise RunError(f"run directory {rundir} holds the run {theirs[0]}/{theirs[1]} "
+                           f"(its params.json), not {mine[0]}/{mine[1]}: refusing to replace "
+                           "it (pass --replace to do so)")
+    if (rundir / DONE).is_file():
+        try:
+            old = json.loads((rundir / DONE).read_text())
+        except json.JSONDecodeError:
+            return          # a half-written record is no finished run
+        if not isinstance(old, dict) or "deck" not in old:
+            return          # no record of a run: nothing of a run to keep
+        deck = Path(signature["deck"])
+        rel = str(deck.relative_to(REPO)) if deck.is_relative_to(REPO) else str(deck)
+        same = (old.get("deck") == rel and old.get("engine") == signature["engine"]
+                and (params is not None or old.get("variables") == signature["variables"]))
+        if not same:
+            raise RunError(f"run directory {rundir} holds a finished run of "
+                           f"{old.get('deck')} on {old.get('engine')} with other inputs "
+                           f"(its done.json): refusing to replace it (pass --replace "
+                           "to do so)")
+
+
+@dataclass
+class Outcome:
+    """What the engine did: exit status, error lines, what it printed of
+    itself, its wall and CPU seconds; or a guard's refusal before it ran."""
+
+    status: int = 0
+    errors: list = field(default_factory=list)
+    version: str | None = None
+    grid: list | None = None
+    wall: float = 0.0
+    cpu: float = 0.0
+    command: list = field(default_factory=list)
+    refused: str | None = None
+
+    def failure(self, deck: Path, engine: str, rundir: Path) -> str | None:
+        """The failure's one-paragraph description, or None."""
+        guard = self.refused or refusal(self.errors)
+        if guard:
+            return f"{deck.name} refused its input: {guard}"
+        if self.status == 0 and not self.errors:
+            return None
+        shown = "\n  ".join(self.errors) or ("(the engine printed no error line; "
+                                              f"see {rundir / SCREEN})")
+        return f"{engine} failed in {rundir} ({exit_status(self.status)}):\n  {shown}"
+
+
+def exit_status(status: int) -> str:
+    """An engine's exit status in words: a signal by its name and meaning."""
+    if status >= 0:
+        return f"exit status {status}"
+    try:
+        sig = signal.Signals(-status)
+    except ValueError:
+        return f"killed by signal {-status}"
+    meaning = signal.strsignal(sig) or sig.name
+    hint = {signal.SIGXFSZ: ": a file reached the size limit (ulimit -f)",
+            signal.SIGXCPU: ": the CPU time limit (ulimit -t)",
+            signal.SIGKILL: ": killed (out of memory, or by hand)"}.get(sig, "")
+    return f"killed by signal {sig.name} ({meaning}){hint}"
+
+
+def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed) -> Outcome:
     if resumed:
         if echo:
             echo(f"[{rundir.name}] resuming from the checkpoint at step "
@@ -409,10 +516,8 @@ def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed, record_fai
             os.replace(rundir / SCREEN, rundir / f"{SCREEN}.before_step{resumed['step']}")
     cmd, env = engine_command(engine, np_ranks, deck,
                               {**variables, "resume": 1} if resumed else variables)
-
-    start = last_progress = time.time()
+    start = time.time()
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    grid, version, errors = None, None, []
     with open(rundir / SCREEN, "w") as screen:
         proc = subprocess.Popen(cmd, cwd=rundir, env=env, text=True,
                                 stdout=subprocess.PIPE, errors="replace",
@@ -421,67 +526,71 @@ def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed, record_fai
         # the engine's process group, for a later run in this directory to
         # see whether it outlived a runner killed with SIGKILL
         (rundir / ENGINE_PID).write_text(f"{proc.pid}\n")
-
-        def stop(signum, _frame):
-            # take the whole MPI job down with us, then die of the signal
-            try:
-                os.killpg(proc.pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-            signal.signal(signum, signal.SIG_DFL)
-            os.kill(os.getpid(), signum)
-
-        previous = {s: signal.signal(s, stop)
-                    for s in (signal.SIGINT, signal.SIGTERM)}
-        try:
-            for line in proc.stdout:
-                screen.write(line)
-                if match := GRID_LINE.search(line):
-                    grid = [int(n) for n in match.groups()]
-                if version is None and (match := VERSION_LINE.match(line)):
-                    version = f"{match.group(1)} {match.group(2)}"
-                if ERROR_LINE.search(line) and len(errors) < 20:
-                    errors.append(line.rstrip())
-                if echo and (TAGGED_LINE.match(line) or ERROR_LINE.search(line)
-                             or (THERMO_LINE.match(line) and time.time()
-                                 - last_progress > PROGRESS_SECONDS)):
-                    last_progress = time.time()
-                    echo(f"[{rundir.name}] {line.rstrip()}")
-            status = proc.wait()
-            (rundir / ENGINE_PID).unlink(missing_ok=True)
-        finally:
-            for s, handler in previous.items():
-                signal.signal(s, handler)
-
-    wall = time.time() - start
+        outcome = _follow(proc, screen, rundir, echo)
     cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
-    failure = None
-    if status != 0 or errors:
-        guard = refusal(errors)
-        if guard:
-            failure = f"{deck.name} refused its input: {guard}"
-        else:
-            shown = "\n  ".join(errors) or ("(the engine printed no error line; "
-                                            f"see {rundir / SCREEN})")
-            failure = f"{engine} failed in {rundir} (exit status {status}):\n  {shown}"
-        if not record_failure:
-            raise RunError(failure)
+    outcome.wall = time.time() - start
+    outcome.cpu = (cpu_after.ru_utime - cpu_before.ru_utime) + \
+        (cpu_after.ru_stime - cpu_before.ru_stime)
+    outcome.command = cmd
+    return outcome
+
+
+def _follow(proc, screen, rundir: Path, echo) -> Outcome:
+    """Copy the engine's output to screen.log, echo its tagged lines, and
+    pass a SIGINT or SIGTERM of the runner on to the whole MPI job."""
+    def stop(signum, _frame):
+        try:
+            os.killpg(proc.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
+    out = Outcome()
+    last_progress = time.time()
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        for line in proc.stdout:
+            screen.write(line)
+            if match := GRID_LINE.search(line):
+                out.grid = [int(n) for n in match.groups()]
+            if out.version is None and (match := VERSION_LINE.match(line)):
+                out.version = f"{match.group(1)} {match.group(2)}"
+            if ERROR_LINE.search(line) and len(out.errors) < 20:
+                out.errors.append(line.rstrip())
+            if echo and (TAGGED_LINE.match(line) or ERROR_LINE.search(line)
+                         or (THERMO_LINE.match(line) and time.time()
+                             - last_progress > PROGRESS_SECONDS)):
+                last_progress = time.time()
+                echo(f"[{rundir.name}] {line.rstrip()}")
+        out.status = proc.wait()
+        (rundir / ENGINE_PID).unlink(missing_ok=True)
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    return out
+
+
+def finish(rundir, deck, engine, np_ranks, variables, resumed, outcome: Outcome) -> dict:
+    """Write done.json (atomically, last): the run counts as finished."""
     record = {
-        "deck": str(deck.relative_to(REPO)) if deck.is_relative_to(REPO)
-        else str(deck),
+        "deck": str(deck.relative_to(REPO)) if deck.is_relative_to(REPO) else str(deck),
         "engine": engine,
-        "engine_version": version,
+        "engine_version": outcome.version,
         "np": np_ranks,
-        "processor_grid": grid,
+        "processor_grid": outcome.grid,
         "variables": variables,
-        "command": cmd,
-        "wall_seconds": round(wall, 3),
-        "engine_cpu_seconds": round(cpu, 3),
+        "command": outcome.command,
+        "wall_seconds": round(outcome.wall, 3),
+        "engine_cpu_seconds": round(outcome.cpu, 3),
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
+    failure = outcome.failure(deck, engine, rundir)
     if failure:
         record["failed"] = failure
+    guard = outcome.refused or refusal(outcome.errors)
+    if guard:
+        record["refused"] = guard
     if resumed:
         record["resumed_from"] = {"step": resumed["step"], "t": resumed["t"]}
     checkpoint.finish(rundir, resumed)
@@ -502,6 +611,8 @@ def parse_args(argv=None):
                         metavar=("NAME", "VALUE"))
     parser.add_argument("--require", action="append", default=[], type=Path,
                         help="an input file or run directory that must exist")
+    parser.add_argument("--replace", action="store_true",
+                        help="replace the outputs of another run in RUNDIR")
     parser.add_argument("--quiet", action="store_true",
                         help="print only errors, not the engine's output")
     args = parser.parse_args(argv)
@@ -521,11 +632,11 @@ def main(argv=None) -> int:
     try:
         record = run(args.deck, args.rundir, args.engine, args.np_ranks,
                      dict(args.var), args.require,
-                     echo=None if args.quiet else print)
+                     echo=None if args.quiet else print, replace=args.replace)
     except RunError as err:
-        print(f"run.py: {err}", file=sys.stderr)
+        print(f"run: {err}", file=sys.stderr)
         return 1
-    print(f"run.py: {args.rundir} done in {record['wall_seconds']:.1f} s "
+    print(f"run: {args.rundir} done in {record['wall_seconds']:.1f} s "
           f"({record['engine_version']}, grid {record['processor_grid']})")
     return 0
 

@@ -2,7 +2,7 @@
 after another from an empty runs directory, as a fresh clone makes them.
 
     make bench-tiers [RUNS=runs] [TIERS="figures studies beverloo"]
-    python -m scripts.bench_tiers FIGURES/bench_tiers RUNS TIER...
+    python -m workflow.bench_tiers FIGURES/bench_tiers RUNS TIER...
 
 Each tier is `python -m workflow.build TIER` on every core; a tier reuses
 what an earlier one made (the studies read the paper's settled bed), as
@@ -94,7 +94,7 @@ def save(stem: Path, rows: list[dict]) -> None:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) < 3:
-        print("usage: python -m scripts.bench_tiers FIGURES/bench_tiers RUNS TIER...",
+        print("usage: python -m workflow.bench_tiers FIGURES/bench_tiers RUNS TIER...",
               file=sys.stderr)
         return 2
     stem, root, tiers = Path(argv[0]), Path(argv[1]), argv[2:]

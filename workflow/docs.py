@@ -1,20 +1,24 @@
 """`make docs`: the README and docs/*.md rendered from their templates with
 the numbers of figures/*.json, and the notebooks rendered to HTML.
 
-    python -m scripts.docs [--check] [--no-notebooks]
+    python -m workflow.docs [--check] [--no-notebooks]     (FIGURES, RUNS from the environment)
 
 Templates are docs/templates/*.md.j2 (Jinja2); README.md.j2 renders to
 README.md at the top, every other one to docs/NAME.md. A template reads
-numbers only from the figures' JSON (`fig.NAME...`) and the decks'
-defaults (`deck("settle", "e")`, workflow.schema), never types them: a
-quoted result is a build output. Rendering is idempotent. With --check,
-nothing is written; the exit status is 1 if a rendered page differs from
-the one on disk (tests/test_docs.py runs this), naming it.
+numbers only from the figures' JSON (`fig.NAME...`, from $FIGURES, default
+figures/) and the decks' defaults (`deck("settle", "e")`, workflow.schema),
+never types them, and only formats them: a quoted result is a build output.
+Rendering is idempotent. A page that cannot be rendered from the JSON there
+is (a figure not built) fails the whole run, naming the template and what
+it lacks, and nothing is written. With --check, nothing is written; the exit
+status is 1 if a rendered page differs from the one on disk
+(tests/test_docs.py runs this), naming it.
 
 The notebooks (notebooks/*.py, jupytext percent format) are executed on
-the runs of the default build and rendered to docs/notebooks/NAME.html
-(nbconvert), so that a reader sees their plots without running anything;
-a notebook that fails (its runs missing) is named and left as it was.
+the runs of the default build (in $RUNS, default runs/) and rendered to
+docs/notebooks/NAME.html (nbconvert), so that a reader sees their plots
+without running anything; a notebook that fails (its runs missing) is
+named, its old page removed (it would be stale), and the exit status is 1.
 """
 from __future__ import annotations
 
@@ -22,25 +26,37 @@ import argparse
 import difflib
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
 import jinja2
 
-from workflow import figures, schema
+from workflow import figures, probes, schema
 
 REPO = Path(__file__).resolve().parent.parent
 TEMPLATES = REPO / "docs" / "templates"
 NOTEBOOKS = REPO / "notebooks"
-FIGURES = REPO / "figures"
 
 
-def load_figures() -> dict:
-    """{stem: JSON} of every figures/*.json (variants as stem/variant)."""
+class DocsError(Exception):
+    """A page that cannot be made from the data there is."""
+
+
+def figures_dir() -> Path:
+    return Path(os.environ.get("FIGURES") or REPO / "figures")
+
+
+def load_figures(root: Path | None = None) -> dict:
+    """{stem: JSON} of every FIGURES/*.json (variants as stem/variant)."""
+    root = root or figures_dir()
     out = {}
-    for path in sorted(FIGURES.rglob("*.json")):
-        key = str(path.relative_to(FIGURES).with_suffix(""))
-        out[key] = json.loads(path.read_text())
+    for path in sorted(root.rglob("*.json")):
+        key = str(path.relative_to(root))[:-len(".json")]
+        try:
+            out[key] = json.loads(path.read_text())
+        except json.JSONDecodeError as err:
+            raise DocsError(f"{path}: not whole JSON ({err.msg}); rebuild it") from None
     return out
 
 
@@ -71,51 +87,10 @@ def deck(scene: str, name: str) -> str:
     return schema.specs(scene)[name].default
 
 
-# the refusals docs/refusals.md lists: (what a user gives, the call that
-# checks it); each is run when the page is made, so the page holds the
-# messages the code gives now
-REFUSAL_PROBES = (
-    ("make fig6 HOLES=abc", ("build", ["fig6"], "HOLES=abc")),
-    ("make fig6 HOLES=1", ("build", ["fig6"], "HOLES=1")),
-    ("make fig3 PD=2", ("build", ["fig3"], "PD=2")),
-    ("make settle G=-40", ("build", ["settle"], "G=-40")),
-    ("make settle SIDE=0", ("build", ["settle"], "SIDE=0")),
-    ("make settle SEED=abc", ("build", ["settle"], "SEED=abc")),
-    ("make fig6 E=ten", ("build", ["fig6"], "E=ten")),
-    ("make fig6 restitution=0.5", ("build", ["fig6"], "restitution=0.5")),
-    ("make fig1 HOLES=8", ("build", ["fig1"], "HOLES=8")),
-    ("make fig6 ENGINE=gromacs", ("build", ["fig6"], "ENGINE=gromacs")),
-    ("make fig6 ENGINE=liggghts bed.seed=12", ("build", ["fig6"], "ENGINE=liggghts bed.seed=12")),
-    ("make run RUN=hopper/a~7_D~0.02", ("run", "hopper/a~7_D~0.02")),
-    ("make run RUN=settle/e~0.95", ("run", "settle/e~0.95")),
-    ("run.py decks/settle.in R -v restitution 0.5", ("deck", "settle.in", {"restitution": "0.5"})),
-    ("run.py decks/settle.in R -v engine liggghts", ("deck", "settle.in", {"engine": "liggghts"})),
-    ("run.py decks/settle.in R -v dt 0.001", ("deck", "settle.in", {"dt": "0.001"})),
-    ("run.py decks/settle.in R -v e ten", ("deck", "settle.in", {"e": "ten"})),
-    ("run.py decks/settle.in R -v seed -5", ("deck", "settle.in", {"seed": "-5"})),
-    ("run.py decks/hopper.in R -v a 1", ("deck", "hopper.in", {"a": "1"})),
-    ("run.py decks/hopper.in R -v bed nowhere.data", ("deck", "hopper.in", {"bed": "nowhere.data"})),
-)
-
-
 def refusals() -> list[tuple[str, str]]:
-    """(input, message) of every probe above, as the code answers now."""
-    from scripts import run as runner
-    from workflow import build
-    out = []
-    for label, probe in REFUSAL_PROBES:
-        try:
-            if probe[0] == "build":
-                build.figure_targets(probe[1], build.settings_from(probe[2], None), "figures")
-            elif probe[0] == "run":
-                build.run_target(probe[1], {})
-            else:
-                runner.check_variables(runner.DECKS / probe[1], "lammps", probe[2])
-            message = "(accepted)"
-        except (figures.SettingError, schema.ParameterError, runner.RunError) as err:
-            message = str(err)
-        out.append((label, message.replace(str(REPO) + "/", "").replace("|", "\\|")))
-    return out
+    """(input, message) of every probe (workflow/probes.py), as the code
+    answers now: the page holds the messages the tests check."""
+    return [(p.label, probes.answer(p).replace("|", "\\|")) for p in probes.PROBES]
 
 
 def deck_guards() -> list[tuple[str, str]]:
@@ -128,23 +103,32 @@ def deck_guards() -> list[tuple[str, str]]:
     return out
 
 
-def environment() -> jinja2.Environment:
+def environment(fig: dict | None = None) -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                              trim_blocks=True, lstrip_blocks=True)
     env.filters.update(n=number, pct=percent, spct=signed_percent)
-    env.globals.update(fig=load_figures(), deck=deck, figures=figures, schema=schema,
-                       math=math, refusals=refusals, deck_guards=deck_guards)
+    env.globals.update(fig=load_figures() if fig is None else fig, deck=deck,
+                       figures=figures, schema=schema, math=math, refusals=refusals,
+                       deck_guards=deck_guards)
     return env
 
 
-def rendered() -> dict[Path, str]:
-    env = environment()
+def rendered(fig: dict | None = None) -> dict[Path, str]:
+    """{target: text} of every page; DocsError naming the template and
+    what it lacks when one cannot be rendered from `fig` (default: the
+    figures' JSON)."""
+    env = environment(fig)
     out = {}
     for tpl in sorted(TEMPLATES.glob("*.md.j2")):
         name = tpl.name.removesuffix(".j2")
         target = REPO / name if name == "README.md" else REPO / "docs" / name
-        out[target] = env.get_template(tpl.name).render()
+        try:
+            out[target] = env.get_template(tpl.name).render()
+        except jinja2.TemplateError as err:
+            raise DocsError(f"docs/templates/{tpl.name} cannot be rendered from the "
+                            f"figures in {figures_dir()}: {err.message}; build the "
+                            "figure it reads (make figures, make all)") from None
     return out
 
 
@@ -162,14 +146,15 @@ def render_notebooks() -> list[str]:
     out_dir.mkdir(parents=True, exist_ok=True)
     for path in sorted(NOTEBOOKS.glob("*.py")):
         nb = jupytext.read(path)
+        target = out_dir / path.with_suffix(".html").name
         try:
             NotebookClient(nb, timeout=600, kernel_name="python3",
                            resources={"metadata": {"path": str(REPO)}}).execute()
         except CellExecutionError as err:
             failed.append(f"{path.name}: {str(err).strip().splitlines()[-1]}")
+            target.unlink(missing_ok=True)      # a page of old runs would be stale
             continue
         body, _ = HTMLExporter().from_notebook_node(nb)
-        target = out_dir / path.with_suffix(".html").name
         tmp = target.with_name(f".{target.name}.tmp")
         tmp.write_text(body)
         tmp.replace(target)
@@ -182,7 +167,11 @@ def main(argv=None) -> int:
                         help="write nothing; fail if a page is not what the JSON renders")
     parser.add_argument("--no-notebooks", action="store_true")
     args = parser.parse_args(argv)
-    pages = rendered()
+    try:
+        pages = rendered()
+    except DocsError as err:
+        print(f"docs: {err}", file=sys.stderr)
+        return 1
     stale = []
     for target, text in pages.items():
         old = target.read_text() if target.exists() else ""
@@ -204,10 +193,27 @@ def main(argv=None) -> int:
         print(f"docs: {len(pages)} pages agree with figures/*.json")
         return 0
     if not args.no_notebooks:
-        for line in render_notebooks():
-            print(f"docs: notebook not rendered (make figures makes its runs): {line}")
+        failed = render_notebooks()
+        for line in failed:
+            print(f"docs: notebook not rendered, its page removed (make figures makes its "
+                  f"runs in {os.environ.get('RUNS') or 'runs'}): {line}", file=sys.stderr)
+        return 1 if failed else 0
     return 0
 
 
+def guarded_main() -> int:
+    """main, with a bug's traceback kept in docs/.docs-error.log instead of
+    shown: the user gets one line."""
+    try:
+        return main()
+    except Exception as err:    # a bug: kept, not shown
+        import traceback
+        log = REPO / "docs" / ".docs-error.log"
+        log.write_text(traceback.format_exc())
+        print(f"docs: failed ({type(err).__name__}: {err}); traceback in {log}",
+              file=sys.stderr)
+        return 1
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(guarded_main())

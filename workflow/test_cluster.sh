@@ -2,7 +2,7 @@
 # make test-cluster: a single-node SLURM cluster on this machine, a small
 # study submitted through it (workflow/profiles/slurm), the same study run
 # locally, and the two compared file by file. Installs Debian's slurm-wlm
-# and munge when missing (as scripts/install_liggghts.sh installs
+# and munge when missing (as workflow/install_liggghts.sh installs
 # LIGGGHTS), and stops the daemons it started, by their process ids.
 set -euo pipefail
 cd "$(dirname "$0")/.."

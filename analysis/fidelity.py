@@ -1,0 +1,157 @@
+"""Our numbers beside every number the paper reports (analysis.paper), run
+by run and then over seeds, at each disk diameter D (the paper states only
+its range): the paper table (figure `paper_table`).
+
+Each run gives the numbers of its scene: a settled bed its ordered layers,
+bottom density and top (the top is also where fig 5 opens the hole); a
+frictionless discharge its steady exit velocity, v / sqrt(g a) and steady
+fraction, and for the 10 D hole the density and alpha above the hole when a
+third is out; a frictional drain fig 3's flowing/resting boundary; a
+vibrated bed its expansion, collision rate (contacts that begin, per disk
+per unit time) and the temperature after the paper's count of collisions.
+Values are dimensionless or in the paper's units (L, tau, kT).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import drain, hopper, paper, settling, structure, trajectory, vibration
+
+
+def settle_numbers(d: Path) -> dict:
+    _, traj = trajectory.load_run(d)
+    scene = trajectory.read_printed(d, "SETTLE PARAMETERS")
+    D = float(trajectory.read_run(d)["inputs"]["D"])
+    bed = settling.bed_summary(traj.pos[-1], traj.radius[-1], D, scene["L"])
+    return {"ordered_layers": (float(bed["ordered_layers"]), None),
+            "bottom_density_over_nc": (bed["bottom_density_over_nc"], None),
+            "top_height_over_L": (bed["top_height_over_L"], None),
+            "top_height_at_opening_over_L": (bed["top_height_over_L"], None)}
+
+
+def hopper_numbers(d: Path) -> dict:
+    run = hopper.load(d)
+    row = hopper.steady_summary(run)
+    a = int(round(run.a))
+    out = {f"v_exit_{a}": (row["v_mean"], row["v_sem"]),
+           f"v_over_sqrt_ga_{a}": (row["v_over_sqrt_ga"], None),
+           f"steady_fraction_{a}": (row["steady_fraction"], None)}
+    if a == 10:
+        state = run.above_hole()
+        nc = structure.close_packing_density(run.model["D"])
+        k = int(np.argmax(run.out / run.traj.n_atoms >= 1.0 / 3.0))
+        temp = state[k]["T"]
+        out["density_third_out_10"] = (state[k]["density"] / nc, None)
+        out["alpha_above_hole_10"] = (run.model["g"] * run.model["D"] / temp
+                                      if temp > 0 else float("nan"), None)
+    return out
+
+
+def drain_numbers(d: Path) -> dict:
+    result = drain.extract(hopper.load(d))
+    angles = [result["active"]["angle_left"], result["active"]["angle_right"]]
+    return {"boundary_angle_deg": (float(np.nanmean(angles)), float(np.nanstd(angles)))}
+
+
+def regime_key(values: dict) -> str:
+    omega, A = float(values["omega"]), float(values["A_D"])
+    return "22" if omega == 22 else f"3000_{A:g}"
+
+
+def vibrate_numbers(d: Path) -> dict:
+    key = regime_key(trajectory.read_run(d)["inputs"])
+    count = paper.VIBRATED_COLLISIONS[key]
+    s, traj, model, scene = vibration.load(d)
+    frames, frame_dt, n = vibration.read_contact_pairs(d)
+    rate = vibration.collision_events_rate(frames, frame_dt, n)
+    # the paper's count of collisions, each of two disks: N rate / 2 per T
+    t_count = count / (0.5 * n * rate) if rate > 0 else float("nan")
+    T_at = float(np.interp(t_count, s["t"], s["temperature"])) \
+        if t_count <= s["t"][-1] else float("nan")
+    return {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
+            f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
+            f"t_count_{key}": (t_count, None)}
+
+
+def run_numbers(d: Path) -> tuple[float, dict]:
+    """(D, {number: (value, its own standard error or None)}) of one run."""
+    record = trajectory.read_run(d)
+    values = record["inputs"]
+    scene = trajectory.read_json(Path(d) / "params.json")["scene"]
+    if scene == "settle":
+        found = settle_numbers(d)
+    elif scene == "hopper" and float(values["mu"]) > 0:
+        found = drain_numbers(d)
+    elif scene == "hopper":
+        found = hopper_numbers(d)
+    elif scene == "vibrate":
+        found = vibrate_numbers(d)
+    else:
+        raise trajectory.DataError(f"{d}: a {scene} run has none of the paper's numbers")
+    return float(values["D"]), found
+
+
+def collect(rundirs: list[Path]) -> dict:
+    """{number: {D: {value, runs, error}}}: the mean over seeds, each
+    seed's value, and the error, the larger of the seed spread of the mean
+    and the runs' own standard error."""
+    by_D: dict[float, dict[str, list]] = {}
+    sem: dict[float, dict[str, list]] = {}
+    for d in dict.fromkeys(rundirs):
+        D, found = run_numbers(d)
+        for k, (v, e) in found.items():
+            by_D.setdefault(D, {}).setdefault(k, []).append(v)
+            if e is not None:
+                sem.setdefault(D, {}).setdefault(k, []).append(e)
+    out = {}
+    for D, numbers in by_D.items():
+        for k, vals in numbers.items():
+            vals = np.array(vals, dtype=float)
+            spread = float(np.std(vals, ddof=1) / np.sqrt(len(vals))) if len(vals) > 1 else 0.0
+            stat = sem.get(D, {}).get(k)
+            stat = float(np.sqrt(np.mean(np.square(stat))) / np.sqrt(len(vals))) if stat else 0.0
+            out.setdefault(k, {})[D] = {"value": float(np.nanmean(vals)), "runs": vals,
+                                        "error": max(spread, stat)}
+    return out
+
+
+def rows(ours: dict, diameters: list[float]) -> list[dict]:
+    """One row per paper number we have: the paper's value and words, ours
+    at each D, ours / the paper's, the pull (in units of our error), the
+    nearest D in value and whether it agrees there within two errors."""
+    out = []
+    for key, (ref, where) in paper.table().items():
+        if key not in ours:
+            continue
+        at = {D: ours[key][D] for D in diameters if D in ours[key]}
+        pulls = {D: (v["value"] - ref) / v["error"] if v["error"] > 0 else
+                 (np.inf if v["value"] != ref else 0.0) for D, v in at.items()}
+        best = min(at, key=lambda D: abs(at[D]["value"] - ref)
+                   if np.isfinite(at[D]["value"]) else np.inf)
+        out.append({"number": key, "paper": ref, "paper_says": where,
+                    "ours": {f"{D:g}": at[D] for D in at},
+                    "ratio_to_paper": {f"{D:g}": at[D]["value"] / ref for D in at},
+                    "pull": {f"{D:g}": pulls[D] for D in at}, "best_D": best,
+                    "consistent_at_best_D": bool(abs(pulls[best]) <= 2.0)})
+    return out
+
+
+def group_fits(table: list[dict], diameters: list[float]) -> dict:
+    """Per scene (paper.GROUPS): the mean |ours / paper - 1| of its numbers
+    at each D, the D where it is least, and the numbers whose own nearest D
+    is that one."""
+    by_name = {r["number"]: r for r in table}
+    out = {}
+    for scene, names in paper.GROUPS.items():
+        mine = [by_name[n] for n in names if n in by_name]
+        if not mine:
+            continue
+        dev = {f"{D:g}": float(np.nanmean([abs(r["ratio_to_paper"][f"{D:g}"] - 1)
+                                            for r in mine])) for D in diameters}
+        best = min(dev, key=dev.get)
+        out[scene] = {"numbers": [r["number"] for r in mine], "mean_abs_deviation": dev,
+                      "best_D": float(best),
+                      "agreeing": [r["number"] for r in mine if f"{r['best_D']:g}" == best]}
+    return out

@@ -1,0 +1,116 @@
+"""Where the soft disks are stable and accurate (figure `stability_map`):
+each run's measurement, and the classes over the map.
+
+A map point is a short settling run with the guards off; its measurement
+is its spring and what the guards judged (the deck's CONTACT SPRING line,
+printed before the guards, so a refused run has it too), the largest
+overlaps, the energy it dissipated between the facts' t_energy and t_max,
+its cost, or its failure. A collision run at each dt/tc gives the
+restitution error of one collision. A point outside the guards is run again
+with the guards on: its done.json says whether they refused it (`refused`).
+Classes: analysis.sweep.classify. Units: reduced (L = m = kT = 1).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import collision, contact, cost, settling, trajectory
+
+
+def records(d: Path, g: float):
+    """(t, E, overlap_dd max, overlap_dw max) of a run, finished or not;
+    E = kinetic + potential energy per disk (m = 1)."""
+    t = energy = None
+    dd = dw = None
+    try:
+        en = settling.read_columns(d / "energy.txt", 3)
+        t, energy = en[:, 0], en[:, 1] + g * en[:, 2]
+    except trajectory.DataError:
+        pass
+    try:
+        ov = settling.read_columns(d / "overlap.txt", 3)
+        dd, dw = float(np.nanmax(ov[:, 1])), float(np.nanmax(ov[:, 2]))
+    except trajectory.DataError:
+        pass
+    return t, energy, dd, dw
+
+
+def dissipated(t, energy, t_from: float, t_to: float) -> float:
+    """Energy per disk lost between t_from and t_to (nan if the record does
+    not reach t_to)."""
+    if t is None or len(t) < 2 or t[-1] < t_to - 1e-9 or not np.all(np.isfinite(energy)):
+        return float("nan")
+    return float(np.interp(t_from, t, energy) - np.interp(t_to, t, energy))
+
+
+def measure_point(d: Path, facts: dict) -> dict:
+    """One map run: its spring, class inputs, cost, or its failure."""
+    params = trajectory.read_json(d / "params.json")["values"]
+    record = trajectory.read_json(d / "done.json")
+    sp = trajectory.read_printed(d, "CONTACT SPRING")
+    model = contact.read_contact_model(d)
+    D, tol = model["D"], sp["overlap_tol"]
+    t, energy, dd, dw = records(d, model["g"])
+    p = {"kn": sp["kn"], "kn_scale": sp["kn_scale"],
+         "steps_per_contact": float(params["steps_per_contact"]),
+         "dt_over_tc": sp["dt_over_tc"], "seed": int(params["seed"]),
+         "dt": model["dt"], "overlap_tol": tol,
+         "overlap_over_tol": sp["impact_over_tol"],
+         "load_overlap_over_tol": sp["load_over_tol"],
+         "measured_overlap_over_tol": (max(x for x in (dd, dw) if x is not None) / (tol * D)
+                                       if dd is not None else None),
+         "overlap_dd_over_D": dd / D if dd is not None else None,
+         "overlap_dw_over_D": dw / D if dw is not None else None,
+         "inside_guards": bool(sp["dt_over_tc"] <= sp["max_dt_over_tc"] + 1e-12
+                               and sp["impact_over_tol"] <= 1.000001
+                               and sp["load_over_tol"] <= 1.000001),
+         "failure": (record.get("failed") or "").strip().splitlines()[-1][:200]
+         if record.get("failed") else None,
+         "dissipated": dissipated(t, energy, facts["t_energy"], facts["t_max"]),
+         "t": t, "energy": energy}
+    p.update(cost.loop_cost(d, model["dt"]) if not record.get("failed")
+             else {"cost_s_per_tau": None, "steps_per_tau": 1.0 / model["dt"]})
+    return p
+
+
+def restitution_errors(rundir: Path) -> tuple[float, float, float]:
+    """(|phase-mean e / e - 1|, worst phase, largest e) of a collision run;
+    inf when it failed (the disks blew apart)."""
+    record = trajectory.read_json(rundir / "done.json")
+    if record.get("failed"):
+        return float("inf"), float("inf"), float("inf")
+    record, traj = trajectory.load_run(rundir)
+    model = contact.read_contact_model(rundir)
+    try:
+        hits = collision.measure(traj, "pair", int(record["inputs"]["copies"]), model["dt"])
+    except trajectory.DataError:
+        return float("inf"), float("inf"), float("inf")
+    e = np.array([h.e for h in hits])
+    err = e / model["e"] - 1
+    return float(abs(err.mean())), float(np.abs(err).max()), float(e.max())
+
+
+def measure(rundir: Path, facts: dict) -> dict:
+    """A run of the map by what it is: a collision's restitution errors, a
+    guarded run's verdict (refused before its first step, and the guard's
+    message), or a map point's measurement."""
+    d = Path(rundir)
+    params = trajectory.read_json(d / "params.json")
+    values = params["values"]
+    if params["scene"] == "collision":
+        return {"kind": "collision", "steps_per_contact": float(values["steps_per_contact"]),
+                "restitution": restitution_errors(d)}
+    if values["allow_unstable_dt"] == "0":
+        refused = trajectory.read_json(d / "done.json").get("refused")
+        return {"kind": "guarded", "kn_scale": float(values["kn_scale"]),
+                "steps_per_contact": float(values["steps_per_contact"]),
+                "refused": refused is not None, "guard_message": refused}
+    point = measure_point(d, facts)
+    point["kind"] = "map"
+    point["model"] = contact.read_contact_model(d)
+    point["spring"] = trajectory.read_printed(d, "CONTACT SPRING")
+    point["scene"] = trajectory.read_printed(d, "SETTLE PARAMETERS")
+    point["run_record"] = trajectory.read_json(d / "done.json")
+    return point

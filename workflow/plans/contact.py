@@ -1,0 +1,33 @@
+"""Figure `contact`: the soft contact model against hard-disk collisions.
+
+Both engines (pinned), both contact kinds; dt/tc swept at v = 5 and the
+impact speed swept at the contact model's default steps per contact, every
+collision at the stiffness derived for vmax = 15, 16 contact phases."""
+from workflow import schema
+from workflow.figures import Figure, Plan
+
+SWEPT_SPC = (40, 20, 10, 5, 3, 2, 1.5)   # steps per contact at v = 5
+SWEPT_V = (1, 5, 15)                      # impact speeds at the default dt
+KINDS = ("pair", "wall")
+COLLISION = {"vmax": 15, "copies": 16, "allow_unstable_dt": 1}
+
+
+def default_spc() -> float:
+    """The contact model's default steps per contact (its deck's)."""
+    return float(schema.specs("collision")["steps_per_contact"].default)
+
+
+def plan(settings: dict) -> list[Plan]:
+    out = []
+    for engine in schema.SOFT_ENGINES:
+        for kind in KINDS:
+            base = {"engine": engine, "kind": kind, **COLLISION}
+            out += [Plan("collision", {**base, "v": 5, "steps_per_contact": s},
+                         frozenset({"engine"}), f"dt/{engine}/{kind}/{s:g}") for s in SWEPT_SPC]
+            out += [Plan("collision", {**base, "v": v, "steps_per_contact": default_spc()},
+                         frozenset({"engine"}), f"v/{engine}/{kind}/{v:g}") for v in SWEPT_V]
+    return out
+
+
+FIGURE = Figure("contact", "paper", plan, script="scripts.fig_contact",
+                description="restitution, contact time and overlap against dt/tc")

@@ -1,0 +1,142 @@
+"""Figure `speed_accuracy`: what the soft contact model's two knobs cost and
+how far each setting is from the hard-disk limit.
+
+The knobs: the spring stiffness through overlap_tol (kn = m (vmax /
+(overlap_tol D))^2, so overlap_tol is the softness) and the time step
+dt/tc = 1/steps_per_contact. The grid: overlap_tol in TOLS and
+steps_per_contact in STEPS (past the blow-up), plus one stiffer spring
+STIFF_TOL at the default dt for the settling bed and the discharge; points
+that would cost more than MAX_RELATIVE_COST times the contact model's
+default (REFERENCE) are skipped. Noise members at REFERENCE: two more
+lattice seeds (settle), two velocity jitters (hopper), the beds of the two
+seeds (vibrate). LAMMPS, but the collision on both engines (pinned). Points
+past the time-step guard record their failure when they blow up.
+
+Every run is measured by its own job (SUMMARY: analysis.speed_accuracy.
+measure, with the facts below), so that Snakemake spreads the measuring
+over the cores and redoes it when the analysis changes.
+"""
+from workflow import decks, schema
+from workflow.figures import Figure, Plan
+
+TOLS = (0.01, 0.0316, 0.1, 0.316)
+STIFF_TOL = 0.00562
+STEPS = (100, 40, 20, 10, 5, 3, 2, 1.5)
+LIGGGHTS_TOLS = (0.01, 0.1)
+MAX_RELATIVE_COST = 1.5
+SEEDS = (int(schema.specs("settle")["seed"].default), 32452843, 49979687)
+JITTER = 0.5
+JITTER_SEEDS = (100003, 100019)
+COLLISION = {"kind": "pair", "v": 5.0, "vmax": 15.0, "copies": 16}
+SETTLE = {"t_max": 1.5}
+HOPPER_T_MAX = 0.6
+HOPPER = {"a": 10, "t_max": HOPPER_T_MAX}
+HOPPER_WINDOW = (0.15, HOPPER_T_MAX)
+VIBRATE_GAMMA, VIBRATE_OMEGA = 3.0, 50.0
+VIB_PERIODS = 2
+SCENES = ("collision", "settle", "hopper", "vibrate")
+
+
+def contact_default(name: str) -> float:
+    """A contact-model input's default (the collision deck sets neither
+    knob itself)."""
+    return float(schema.specs("collision")[name].default)
+
+
+REFERENCE = (contact_default("overlap_tol"), contact_default("steps_per_contact"))
+MAX_DT_OVER_TC = decks.constant(schema.scene("collision").deck_path, "max_dt_over_tc")
+
+
+def vibrate_settings() -> dict:
+    """The vibrated bed at Gamma = A omega^2 / g = 3, A in the deck's D."""
+    D, g = (float(schema.specs("vibrate")[k].default) for k in ("D", "g"))
+    A_D = VIBRATE_GAMMA * g / (VIBRATE_OMEGA ** 2 * D)
+    return {"A_D": float(f"{A_D:.4g}"), "omega": VIBRATE_OMEGA, "t_run": 0.6, "H": 1.5,
+            "floor": "moving"}
+
+
+def relative_cost(tol: float, spc: float) -> float:
+    """Steps per unit time relative to REFERENCE: kn ~ tol^-2, dt ~ 1/spc."""
+    return (REFERENCE[0] / tol) * (spc / REFERENCE[1])
+
+
+def grid(scene: str, engine: str = "lammps") -> list[tuple[float, float]]:
+    """(overlap_tol, steps_per_contact) of a scene's sweep."""
+    tols = LIGGGHTS_TOLS if engine == "liggghts" else TOLS
+    pts = [(t, s) for t in tols for s in STEPS
+           if scene == "collision" or relative_cost(t, s) <= MAX_RELATIVE_COST]
+    if scene in ("settle", "hopper") or (scene == "collision" and engine == "lammps"):
+        pts.append((STIFF_TOL, REFERENCE[1]))
+    return pts
+
+
+def skipped() -> dict:
+    out = {}
+    for scene in ("settle", "hopper", "vibrate"):
+        out[scene] = [{"overlap_tol": t, "steps_per_contact": s,
+                       "relative_cost": relative_cost(t, s)}
+                      for t in TOLS for s in STEPS
+                      if relative_cost(t, s) > MAX_RELATIVE_COST]
+    out["vibrate"].append({"overlap_tol": STIFF_TOL, "steps_per_contact": REFERENCE[1],
+                           "relative_cost": relative_cost(STIFF_TOL, REFERENCE[1])})
+    return out
+
+
+def knobs(tol: float, spc: float) -> dict:
+    """The two knobs of a point; past the time-step guard the guard is
+    switched off and the run may blow up: its failure is its result."""
+    beyond = 1.0 / spc > MAX_DT_OVER_TC + 1e-12
+    return {"overlap_tol": tol, "steps_per_contact": spc,
+            **({"allow_unstable_dt": 1, "record_failure": 1} if beyond else {})}
+
+
+def _point(scene: str, params: dict, tol: float, spc: float, member: str = "sweep",
+           engine: str = "lammps") -> Plan:
+    pin = frozenset({"engine", "overlap_tol", "steps_per_contact"})
+    role = f"{scene}/{engine}/{member}/{tol:g}/{spc:g}"
+    return Plan(scene, {**params, **knobs(tol, spc)}, pin, role)
+
+
+def plan(settings: dict) -> list[Plan]:
+    out = []
+    for engine in schema.SOFT_ENGINES:
+        out += [_point("collision", {**COLLISION, "engine": engine}, t, s, engine=engine)
+                for t, s in grid("collision", engine)]
+    out += [_point("settle", SETTLE, t, s) for t, s in grid("settle")]
+    out += [_point("settle", {**SETTLE, "seed": seed}, *REFERENCE, f"seed {seed}")
+            for seed in SEEDS[1:]]
+    out += [_point("hopper", HOPPER, t, s) for t, s in grid("hopper")]
+    out += [_point("hopper", {**HOPPER, "jitter": JITTER, "jitter_seed": js}, *REFERENCE,
+                   f"jitter seed {js}") for js in JITTER_SEEDS]
+    out += [_point("vibrate", vibrate_settings(), t, s) for t, s in grid("vibrate")]
+    out += [_point("vibrate", {**vibrate_settings(), "bed.seed": seed}, *REFERENCE,
+                   f"bed seed {seed}") for seed in SEEDS[1:]]
+    return out
+
+
+def scene_default(scene: str) -> tuple[float, float]:
+    """(overlap_tol, steps_per_contact) the scene's deck runs with."""
+    spec = schema.specs(scene)
+    return float(spec["overlap_tol"].default), float(spec["steps_per_contact"].default)
+
+
+def facts(settings: dict) -> dict:
+    """What the figure and its measurements need to know of the plan and
+    the decks (they import neither)."""
+    return {"reference": REFERENCE, "max_dt_over_tc": MAX_DT_OVER_TC,
+            "scene_defaults": {s: scene_default(s) for s in SCENES},
+            "decks": {s: schema.scene(s).deck for s in SCENES},
+            "grid": {"overlap_tol": TOLS, "stiff_overlap_tol": STIFF_TOL,
+                     "steps_per_contact": STEPS, "liggghts_overlap_tol": LIGGGHTS_TOLS,
+                     "max_relative_cost": MAX_RELATIVE_COST},
+            "skipped": skipped(),
+            "scenes": {"collision": COLLISION, "settle": {**SETTLE, "seeds": SEEDS},
+                       "hopper": {**HOPPER, "window": HOPPER_WINDOW, "jitter": JITTER,
+                                  "jitter_seeds": JITTER_SEEDS},
+                       "vibrate": {**vibrate_settings(), "Gamma": VIBRATE_GAMMA,
+                                   "averaged_over_periods": VIB_PERIODS}}}
+
+
+FIGURE = Figure("speed_accuracy", "studies", plan, script="scripts.speed_accuracy",
+                facts=facts, summary="analysis.speed_accuracy.measure",
+                description="error against cost over stiffness and dt/tc, per scene")
