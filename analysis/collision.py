@@ -23,7 +23,9 @@ class Collision:
     the impulse is centred on the peak, so that normal is the hard-disk one);
     tangential_ratio: v_t(after)/v_t(before) (nan for head-on);
     contact_time [T] from the interpolated zero crossings of the overlap;
-    peak_overlap [L]; speed: normal approach speed [L/T].
+    peak_overlap [L]; speed: normal approach speed [L/T]; energy_lost: the
+    kinetic energy of the relative motion lost, per unit effective mass,
+    (|v_rel before|^2 - |v_rel after|^2) / 2 [L^2/T^2].
     """
 
     e: float
@@ -31,6 +33,14 @@ class Collision:
     contact_time: float
     peak_overlap: float
     speed: float
+    energy_lost: float = float("nan")
+
+
+def rule_energy_lost(vn: float, vt: float, e: float, e_t: float) -> float:
+    """The energy per unit effective mass [L^2/T^2] a collision loses under
+    the rule v_n' = -e v_n, v_t' = e_t v_t (the paper's: e_t = e) at normal
+    and tangential approach speeds vn, vt."""
+    return 0.5 * ((1 - e * e) * vn * vn + (1 - e_t * e_t) * vt * vt)
 
 
 def _crossings(t: np.ndarray, overlap: np.ndarray) -> tuple[float, float]:
@@ -88,7 +98,8 @@ def measure(traj: Trajectory, kind: str, copies: int, dt: float) -> list[Collisi
             else float("nan"),
             contact_time=float(t_off - t_on),
             peak_overlap=float(overlap.max()),
-            speed=float(vn0)))
+            speed=float(vn0),
+            energy_lost=float(0.5 * (rel_before @ rel_before - rel_after @ rel_after))))
     return out
 
 

@@ -74,6 +74,7 @@ class Spec:
     unit: str = ""
     source: str = ""            # decks/FILE:LINE of its first definition
     why: str = ""               # why the range is what it is (optional)
+    refers: str = ""            # a default that is another input's value (${NAME})
 
     @classmethod
     def from_declaration(cls, d: decks.Declaration) -> "Spec":
@@ -87,13 +88,15 @@ class Spec:
             raise ParameterError(f"{where}: cannot read the annotation of {d.name}: "
                                  f"#: {d.annotation}")
         default = None if d.default is None or "$" in d.default else d.default
+        ref = re.fullmatch(r"\$\{(\w+)\}", d.default or "")
         if m.group(1):
             r = _RANGE.match(m.group(2))
             if not r:
                 raise ParameterError(f"{where}: bad range {m.group(2)!r} for {d.name}")
             return cls(d.name, m.group(1), default, r.group(2), r.group(3),
                        r.group(1) == "(", r.group(4) == ")", unit=m.group(3) or "",
-                       source=where, why=m.group(4).strip())
+                       source=where, why=m.group(4).strip(),
+                       refers=ref.group(1) if ref else "")
         if m.group(5):
             return cls(d.name, m.group(5), default, source=where)
         return cls(d.name, "choice", default, choices=tuple(m.group(6).split("|")),
@@ -226,7 +229,9 @@ class Scene:
         return decks.DECKS / self.deck
 
 
-_BED_SHARES = ("engine", "D", "e", "g", "m", "L")
+# a bed is settled with the contact model of the run it starts (its
+# restitution rule too), in the same box
+_BED_SHARES = ("engine", "D", "e", "e_t", "e_t_wall", "g", "m", "L")
 SCENES = {s.name: s for s in (
     Scene("settle", "settle.in"),
     Scene("hopper", "hopper.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),
@@ -290,11 +295,46 @@ def resolve(specs_: dict[str, Spec], given: dict[str, str], engine: str) -> dict
     for k in given:
         if "$" in specs_[k].lo + specs_[k].hi:
             out[k] = specs_[k].check(out[k], out, engine)
+    # a default that is another input's value (e_t = e) takes it
+    for _ in specs_:
+        moved = False
+        for k, spec in specs_.items():
+            if k not in given and spec.refers in out and out[k] != out[spec.refers]:
+                out[k], moved = out[spec.refers], True
+        if not moved:
+            break
     # a default may violate a bound set by a given value (t_max < t_min)
     for k, spec in specs_.items():
         if k not in given and out[k] is not None and "$" in spec.lo + spec.hi:
             spec.check(out[k], out, engine)
     return out
+
+
+def effective_default(specs_: dict[str, Spec], values: dict, name: str) -> str | None:
+    """The value `name` has when not given: its deck's default, or the
+    value of the input its default names."""
+    spec = specs_[name]
+    return values.get(spec.refers) if spec.refers else spec.default
+
+
+# the inputs of Coulomb friction, and the tangential rule of disks without
+# spin it replaces (decks/common/contact_model.in)
+FRICTION_INPUTS = ("mu", "mu_wall", "mu_roll")
+SPINLESS_INPUTS = ("e_t", "e_t_wall")
+
+
+def check_tangential(given: dict, values: dict) -> None:
+    """e_t is the tangential restitution of disks that do not spin; with
+    Coulomb friction (mu > 0) the disks spin and their tangential force is a
+    spring with a slider: the two cannot be asked of one run."""
+    friction = [k for k in FRICTION_INPUTS if float(values.get(k) or 0) > 0]
+    spinless = [k for k in SPINLESS_INPUTS if k in given]
+    if friction and spinless:
+        raise ParameterError(
+            f"{spinless[0]} = {given[spinless[0]]} with {friction[0]} = {values[friction[0]]}: "
+            f"{spinless[0]} is the tangential restitution of disks that do not spin; with "
+            "Coulomb friction the disks spin and their tangential force is a spring with "
+            f"a slider: give one of the two")
 
 
 # ---- runs ----------------------------------------------------------------------
@@ -340,7 +380,9 @@ class Run:
                 raise ParameterError(f"{k} is not an input of scene {scene_name} on {engine}")
         values = resolve(engine_specs, {k: str(v) for k, v in own.items()}, engine)
         given = tuple(sorted((k, values[k]) for k in own
-                             if not _same(values[k], engine_specs[k].default)))
+                             if not _same(values[k], effective_default(engine_specs, values,
+                                                                       k))))
+        check_tangential(dict(given), values)
         upstream_given = ()
         if s.upstream:
             u = scene(s.upstream)
@@ -352,8 +394,10 @@ class Run:
                                      f"shares {clash[0]} with this {scene_name} run; "
                                      f"give {clash[0]} instead")
             u_values = resolve(u_specs, {k: str(v) for k, v in up.items()}, engine)
-            upstream_given = tuple(sorted((k, u_values[k]) for k in up
-                                          if not _same(u_values[k], u_specs[k].default)))
+            upstream_given = tuple(sorted(
+                (k, u_values[k]) for k in up
+                if not _same(u_values[k], effective_default(u_specs, u_values, k))))
+            check_tangential(dict(upstream_given), u_values)
         run = cls(scene_name, given, upstream_given, values)
         if s.upstream:
             run.upstream()        # checks the inherited values against its deck
