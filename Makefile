@@ -35,7 +35,7 @@ export MPLBACKEND := Agg
 
 BUILD = $(PY) -m workflow.build --from-make
 
-FIGURE_TARGETS := contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging \
+FIGURE_TARGETS := contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging repose \
                   speed-accuracy stability-map beverloo silo-depth paper-table
 TIERS := figures studies fidelity all
 
@@ -46,7 +46,7 @@ help:
 	@echo "Hong & McLennan (1992) granular disks on LAMMPS and LIGGGHTS"
 	@echo
 	@echo "  make figures     the paper's figures: contact settle fig1 fig3-fig7 (every core)"
-	@echo "  make studies     beyond the paper: onset clogging speed-accuracy stability-map"
+	@echo "  make studies     beyond the paper: onset clogging repose speed-accuracy stability-map"
 	@echo "  make beverloo    the 2D Beverloo law from 2e4-disk silos (tens of core-minutes)"
 	@echo "  make fidelity    what the paper leaves open: paper-table (D = 0.02-0.03), silo-depth"
 	@echo "  make all         every tier"

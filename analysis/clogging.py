@@ -83,12 +83,13 @@ def survival(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
-    """Per friction and hole ({(mu, a): [Outcome]}): the probability of a
+    """Per model and hole ({(model, a): [Outcome]}): the probability of a
     jam before n_limit disks are out, its Wilson interval at z, the members
-    and the mean disks out before a jam. Rows by mu, columns by a."""
-    mus = sorted({mu for mu, _ in ensembles})
+    and the mean disks out before a jam. Rows by model (in their order),
+    columns by a."""
+    mus = list(dict.fromkeys(model for model, _ in ensembles))
     holes = sorted({a for _, a in ensembles})
-    data = {"a_over_D": holes, "mu": mus, "n_limit": n_limit, "jam_probability": [],
+    data = {"a_over_D": holes, "models": mus, "n_limit": n_limit, "jam_probability": [],
             "jam_probability_interval": [], "n_seeds": [], "mean_disks_out_before_jam": []}
     for mu in mus:
         p, interval, n, out = [], [], [], []

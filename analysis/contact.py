@@ -47,3 +47,19 @@ def undamped_overlap(v: float, kn: float, m_eff: float) -> float:
 def read_contact_model(rundir: str | Path) -> dict[str, float]:
     """The derived contact model printed by a run (screen.log)."""
     return read_printed(rundir, "CONTACT MODEL")
+
+
+# the tangential models (decks/common/contact_model.in: tangential)
+NO_TANGENTIAL, RESTITUTION_RULE, COULOMB = 0, 1, 2
+
+
+def model_name(model: dict) -> str:
+    """The tangential model of a run's CONTACT MODEL line, in words."""
+    kind = int(model.get("tangential", NO_TANGENTIAL))
+    if kind == COULOMB:
+        return f"Coulomb friction, mu = {model['mu']:g}"
+    if kind == RESTITUTION_RULE:
+        if model["e_t"] == model["e"] and model["e_t_wall"] == model["e"]:
+            return f"the paper's rule, e_t = e = {model['e']:g}"
+        return f"tangential restitution e_t = {model['e_t']:g}"
+    return "frictionless, e_t = 1"

@@ -380,3 +380,18 @@ def above_hole_series(run: HopperRun) -> dict:
     return {"fraction_out": run.out / run.traj.n_atoms,
             "density_over_nc": np.array([s["density"] for s in state]) / nc,
             "T": temp, "alpha": run.model["g"] * run.model["D"] / temp, "a_over_D": run.a}
+
+
+def ensemble_summary(rows: list[dict]) -> dict:
+    """One hole's steady_summary rows over its seeds (beds): each number's
+    mean and its standard error over the seeds (v_sem; the seeds' spread,
+    which holds the run-to-run noise the exits' own standard error does not),
+    the per-seed values, and the first seed's stages for the figure."""
+    from .results import ensemble
+    n = len(rows)
+    out = {**rows[0], **ensemble(rows, ("v_mean", "v_over_sqrt_ga", "depth_slope", "rate",
+                                        "steady_fraction"))}
+    out["v_sem"] = out.pop("v_mean_sem")
+    out["depth_slope_err"] = out.pop("depth_slope_sem")
+    out["exit_sem"] = float(np.sqrt(np.mean([r["v_sem"] ** 2 for r in rows])) / np.sqrt(n))
+    return out

@@ -1,10 +1,13 @@
 """Figure `clogging`: how often a hole jams, and the avalanches between jams.
 
-Roles (workflow/plans/clogging.py): `member/MU/A/SEED`, decks/hopper.in
-runs without taps, an ensemble per hole width and friction (a run counts as
-jammed if its flow stopped before n_stop disks were out), and
-`tapped/SEED`, runs tapped after each jam (n_stirs > 0), whose avalanche
-sizes (disks out between two jams) are pooled.
+Roles (workflow/plans/clogging.py): `member/MODEL/A/SEED`, decks/hopper.in
+runs without taps, an ensemble per hole width and tangential model (the
+paper's rule, frictionless disks, Coulomb friction; a run counts as jammed
+if its flow stopped before n_stop disks were out: the count depends on that
+cut-off, since a hole has no sharp clogging transition, Thomas and Durian,
+PRL 114, 178001, 2015), with the jamming probability's 95% Wilson interval;
+and `tapped/SEED`, runs tapped after each jam (n_stirs > 0), whose
+avalanche sizes (disks out between two jams) are pooled.
 """
 from __future__ import annotations
 
@@ -13,37 +16,43 @@ from collections import defaultdict
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import clogging, trajectory
+from analysis import clogging, contact, trajectory
 from scripts import figio
 
-COLOURS = {0.0: "#1f77b4", 0.5: "#d62728"}
+COLOURS = {"rule": "#1f77b4", "frictionless": "#2ca02c", "coulomb": "#d62728"}
+Z95 = 1.96      # the intervals: 95% Wilson
 
 
-def ensembles_of(members: list) -> tuple[dict, int, list]:
-    """({(mu, a): [Outcome]}, the members' common n_stop, their records)."""
-    limits = {int(trajectory.read_run(d)["inputs"]["n_stop"]) for d in members}
+def ensembles_of(members: dict) -> tuple[dict, int, list, dict]:
+    """({(model, a): [Outcome]}, the members' common n_stop, their records,
+    {model: the model in words}) of the member roles."""
+    limits = {int(trajectory.read_run(d)["inputs"]["n_stop"]) for d in members.values()}
     if len(limits) > 1:
         raise trajectory.DataError(f"the ensemble members end at different n_stop: {limits}")
-    ensembles = defaultdict(list)
-    for d in members:
+    ensembles, names = defaultdict(list), {}
+    for role, d in members.items():
+        model = role.split("/")[1]
         a = trajectory.read_printed(d, "HOPPER PARAMETERS")["a"]
-        mu = trajectory.read_printed(d, "CONTACT MODEL")["mu"]
-        ensembles[(mu, a)].append(clogging.read_outcome(d))
-    return ensembles, (limits.pop() if limits else 0), [trajectory.read_run(d) for d in members]
+        names[model] = contact.model_name(contact.read_contact_model(d))
+        ensembles[(model, a)].append(clogging.read_outcome(d))
+    return (ensembles, (limits.pop() if limits else 0),
+            [trajectory.read_run(d) for d in members.values()], names)
 
 
 def draw_jams(ax_p, data: dict) -> None:
-    for mu, p, interval in zip(data["mu"], data["jam_probability"],
-                               data["jam_probability_interval"]):
+    for k, (model, p, interval) in enumerate(zip(data["models"], data["jam_probability"],
+                                                 data["jam_probability_interval"])):
         lo, hi = interval[:, 0], interval[:, 1]
-        ax_p.errorbar(data["a_over_D"], p, yerr=[p - lo, hi - p], marker="o", capsize=3,
-                      color=COLOURS.get(mu), label=f"mu = {mu:g}")
+        shift = 0.06 * (k - 1)       # side by side, not on top of each other
+        ax_p.errorbar(np.array(data["a_over_D"]) + shift, p, yerr=[p - lo, hi - p],
+                      marker="o", capsize=3, color=COLOURS.get(model),
+                      label=data["model_names"][model])
     ax_p.set_xlabel("hole width a / D")
     ax_p.set_ylabel(f"P(jam before {data['n_limit']} disks are out)")
     ax_p.set_ylim(-0.03, 1.03)
     ax_p.legend()
     ax_p.set_title(f"{min(min(data['n_seeds']))} or more runs per point "
-                   "(68% Wilson intervals)", fontsize=9)
+                   "(95% Wilson intervals)", fontsize=9)
 
 
 def draw_avalanches(ax_s, data: dict) -> None:
@@ -63,10 +72,12 @@ def draw_avalanches(ax_s, data: dict) -> None:
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
-    members = [d for role, d in runs.items() if role.startswith("member/")]
+    members = {role: d for role, d in runs.items() if role.startswith("member/")}
     tapped = [d for role, d in runs.items() if role.startswith("tapped/")]
-    ensembles, n_limit, records = ensembles_of(members)
-    data = clogging.jam_table(ensembles, n_limit)
+    ensembles, n_limit, records, names = ensembles_of(members)
+    data = clogging.jam_table(ensembles, n_limit, Z95)
+    data["model_names"] = names
+    data["interval"] = "95% Wilson score interval of the jamming probability"
     data.update(clogging.avalanche_table([clogging.read_outcome(d) for d in tapped]))
     records += [trajectory.read_run(d) for d in tapped]
     if tapped:

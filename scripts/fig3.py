@@ -10,7 +10,8 @@ resistance. For each: the free surface h(x) at a sequence of times, the
 dip's tip angles fitted on both flanks, the residual pile's angle of repose,
 and the boundary between the flowing and the resting disks while the bed
 drains (analysis.drain); each bed's crystalline fraction at the opening of
-the hole is reported with it.
+the hole is reported with it. The angle of repose against the rolling
+resistance, over seeds, is figure `repose`.
 """
 from __future__ import annotations
 
@@ -61,7 +62,7 @@ def draw_bed(ax_p, ax_a, run, res, name) -> None:
                    f"{act['angle_right']:.0f} deg", fontsize=9)
 
 
-def summary(runs, names, results, repose, facts) -> dict:
+def summary(runs, names, results, facts) -> dict:
     first = results[0]
     return {
         "times": [p["t"] for p in first["profiles"]],
@@ -81,10 +82,6 @@ def summary(runs, names, results, repose, facts) -> dict:
         "engines": figio.engines([r.record for r in runs]),
         "parameters": runs[0].model, "a_over_D": runs[0].a,
         "active_speed_over_sqrt_gD": drain.ACTIVE_SPEED,
-        "rolling_resistance": [{"mu_roll": r["mu_roll"], "jammed": r["jammed"],
-                                "repose_angle_deg": None if r["jammed"] else r["repose_angle_deg"],
-                                "flanks_deg": [r["tips"][-1]["left"], r["tips"][-1]["right"]],
-                                "disks_left": r["disks_left"]} for r in repose],
         "experiments_repose_deg": paper.REPOSE_EXPERIMENTS,
         "paper_boundary_deg": paper.BOUNDARY_DEG, "dispersity": facts["dispersity"],
     }
@@ -93,73 +90,15 @@ def summary(runs, names, results, repose, facts) -> dict:
 def main(stem: str, runs: dict, facts: dict) -> None:
     beds = [(RUNS[role], hopper.load(d)) for role, d in runs.items() if role in RUNS]
     names, loaded = [n for n, _ in beds], [r for _, r in beds]
-    rolling = sorted((hopper.load(d) for role, d in runs.items()
-                      if role.startswith("rolling/")), key=lambda r: r.model["mu_roll"])
     results = [drain.extract(r) for r in loaded]
-    repose = [dict(drain.extract(r), mu_roll=r.model["mu_roll"], jammed=drain.jammed(r))
-              for r in rolling]
-    fig, axes = plt.subplots(len(loaded) + bool(rolling), 2,
-                             figsize=(13, 4.6 * (len(loaded) + bool(rolling))),
+    fig, axes = plt.subplots(len(loaded), 2, figsize=(13, 4.6 * len(loaded)),
                              layout="constrained", squeeze=False)
-    if rolling:
-        plot_repose(axes[-1], rolling, repose, results[names.index(RUNS["polydisperse"])]
-                    if RUNS["polydisperse"] in names else None)
     for (ax_p, ax_a), run, res, name in zip(axes, loaded, results, names):
         draw_bed(ax_p, ax_a, run, res, name)
     fig.suptitle(f"Free surface during discharge through {loaded[0].a:g} D, mu = "
                  f"{loaded[0].model['mu']:g}; paper: lattice 60 deg, experiment ~40 deg",
                  fontsize=11)
-    figio.save(fig, stem, summary(loaded, names, results, repose, facts))
-
-
-def plot_repose(axes, rolling, repose, without) -> None:
-    """The residual piles of the polydisperse bed against mu_roll: the
-    angle of repose (both flanks) beside the experiments', and the last
-    frame of the one whose angle is nearest 15-20 degrees."""
-    ax, ax_bed = axes
-    piles = [r for r in repose if not r["jammed"]]
-    mus = [r["mu_roll"] for r in piles]
-    for side, marker in (("left", "<"), ("right", ">")):
-        ax.plot(mus, [r["tips"][-1][side] for r in piles], marker, color="C0", ms=7,
-                label=f"{side} pile")
-    ax.plot(mus, [r["repose_angle_deg"] for r in piles], "o-", color="k",
-            label="angle of repose (mean of the flanks)")
-    for r in repose:
-        if r["jammed"]:
-            ax.plot([r["mu_roll"]], [57], "x", color="C3", ms=9)
-            ax.annotate(f"jammed: an arch after {r['N'] - r['disks_left']} out",
-                        (r["mu_roll"], 57), textcoords="offset points", xytext=(-60, -14),
-                        fontsize=7, color="C3")
-    if without is not None:
-        ax.axhline(without["repose_angle_deg"] if np.isfinite(without["repose_angle_deg"])
-                   else 0.0, color="grey", ls=":",
-                   label=f"without rolling resistance ({without['disks_left']} disks left)")
-    for (name, (lo, hi)), c in zip(paper.REPOSE_EXPERIMENTS.items(), ("C2", "C3")):
-        ax.axhspan(lo - 0.5, hi + 0.5, color=c, alpha=0.2, label=f"{name}: "
-                   + (f"{lo:g}-{hi:g}" if hi > lo else f"{lo:g}") + " deg")
-    ax.set_xlabel("rolling resistance mu_roll (torque <= mu_roll R* Fn)")
-    ax.set_ylabel("angle of the residual piles [deg]")
-    ax.set_ylim(0, 60)
-    ax.legend(fontsize=7, loc="upper left")
-    ax.set_title("(angle of repose) the polydisperse bed, drained with mu = "
-                 f"{rolling[0].model['mu']:g} and rolling resistance", fontsize=9)
-    # the pile shown is the one nearest the reported range's middle
-    reported = np.mean(paper.REPOSE_EXPERIMENTS["reported (ref. [3])"])
-    k = int(np.argmin([abs(r["repose_angle_deg"] - reported)
-                       if np.isfinite(r["repose_angle_deg"]) and not r["jammed"]
-                       else np.inf for r in repose]))
-    run, res = rolling[k], repose[k]
-    L = run.scene["L"]
-    play = run.traj.types[-1] == 1
-    ax_bed.scatter(*run.traj.pos[-1][play].T, s=6, color="C1")
-    final = res["profiles"][-1]
-    ax_bed.plot(final["x"], final["h"], "k", lw=1)
-    ax_bed.set_xlim(0, L)
-    ax_bed.set_ylim(-0.02, 0.5 * L)
-    ax_bed.set_aspect("equal")
-    ax_bed.set_title(f"mu_roll = {res['mu_roll']:g}: {res['disks_left']} disks left, "
-                     f"flanks {res['tips'][-1]['left']:.0f} / "
-                     f"{res['tips'][-1]['right']:.0f} deg", fontsize=9)
+    figio.save(fig, stem, summary(loaded, names, results, facts))
 
 
 if __name__ == "__main__":

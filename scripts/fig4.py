@@ -1,60 +1,128 @@
-"""Figure `fig4` (paper fig 4): an arch blocks a small hole.
+"""Figure `fig4` (paper fig 4): does an arch block a small hole?
 
     make fig4
 
-Its run (role `arch`, workflow/plans/fig4.py) is a decks/hopper.in run with
-a small hole and friction that ended jammed. Its last frame is drawn whole and around the hole, with the
-arch that analysis.arches finds in the contact network highlighted.
+Roles (workflow/plans/fig4.py): `rule/A/SEED`, decks/hopper.in discharges
+of the paper's disks (its collision rule, no spin) through holes of A D,
+each ended jammed or once n_stop disks were out; `arch`, the discharge with
+Coulomb friction at 3 D, run until the flow stopped. Panels: (a) the
+jamming probability of the paper's rule per hole with its 95% Wilson
+interval; (b) around the 3 D hole, the last frame of a discharge of the
+paper's rule (one that jammed, if any did); (c) the frictional bed's last
+frame around the hole with the arch analysis.arches finds in its contact
+network highlighted: the variant it is, not the paper's model.
 """
 from __future__ import annotations
 
+from collections import defaultdict
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import arches, hopper
+from analysis import arches, clogging, contact, hopper
 from scripts import figio
 
+Z95 = 1.96
 
-def main(stem: str, runs: dict, facts: dict) -> None:
-    run = hopper.load(runs["arch"])
-    D, L = run.model["D"], run.scene["L"]
-    lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]
+
+def arch_of(run) -> tuple:
+    """(disks in play, their ids, the arch or None) of a run's last frame."""
+    D = run.model["D"]
     play = run.traj.types[-1] == 1
     pos, radius = run.traj.pos[-1][play], run.traj.radius[-1][play]
-    ids = run.traj.ids[play]
-    arch = arches.find_arch(pos, radius, D, lo, hi)
+    arch = arches.find_arch(pos, radius, D, run.scene["hole_lo"], run.scene["hole_hi"])
+    return pos, run.traj.ids[play], arch
+
+
+def draw_hole(ax, run, pos, arch, title: str) -> None:
+    D, L = run.model["D"], run.scene["L"]
+    lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]
     colours = np.full(len(pos), "#c8c8c8", dtype=object)
     if arch is not None:
         colours[arch.members] = "#d62728"
-    jammed = int(run.result["ended"]) == hopper.JAMMED
+    figio.draw_disks(ax, pos, D, list(colours), edge=0.3)
+    ax.plot([lo, 0, 0, L, L, hi], [0, 0, L, L, 0, 0], color="k", lw=1.5)
+    ax.set_aspect("equal")
+    ax.set_xlim(0.5 * L - 6 * D, 0.5 * L + 6 * D)
+    ax.set_ylim(-1.5 * D, 7 * D)
+    ax.set_title(title, fontsize=9)
 
-    fig, (ax_all, ax_zoom) = plt.subplots(1, 2, figsize=(12, 5.6), layout="constrained")
-    for ax in (ax_all, ax_zoom):
-        figio.draw_disks(ax, pos, D, list(colours), edge=0.3)
-        ax.plot([lo, 0, 0, L, L, hi], [0, 0, L, L, 0, 0], color="k", lw=1.5)
-        ax.set_aspect("equal")
-    ax_all.set_xlim(-0.02, L + 0.02)
-    ax_all.set_ylim(-0.05, 0.85 * L)
-    ax_all.set_title(f"(a) t = {run.t[-1]:.2f}: {len(run.exits)} disks out, "
-                     f"{'jammed' if jammed else 'not jammed'}", fontsize=9)
-    ax_zoom.set_xlim(0.5 * L - 6 * D, 0.5 * L + 6 * D)
-    ax_zoom.set_ylim(-1.5 * D, 7 * D)
-    ax_zoom.set_title("(b) around the hole: the arch (red)" if arch else
-                      "(b) around the hole: no arch found", fontsize=9)
-    fig.suptitle(f"Hole of {run.a:g} D, friction mu = {run.model['mu']:g} "
-                 f"(walls {run.model['mu_wall']:g}), e = {run.model['e']:g}; "
-                 f"{run.record['engine']}", fontsize=11)
+
+def rule_table(runs: dict) -> tuple[dict, dict]:
+    """Per hole: jams of the paper's rule (95% Wilson interval), disks out;
+    and one loaded run per hole to draw (a jammed one if any)."""
+    by_hole, shown = defaultdict(list), {}
+    for role, d in runs.items():
+        if role.startswith("rule/"):
+            run = hopper.load(d)
+            by_hole[run.a].append(run)
+    table = {}
+    for a, members in sorted(by_hole.items()):
+        jammed = [int(r.result["ended"]) == hopper.JAMMED for r in members]
+        k, n = int(sum(jammed)), len(members)
+        table[f"{a:g}"] = {"a_over_D": a, "jammed": k, "n_seeds": n,
+                           "jam_probability": k / n,
+                           "interval_95": clogging.wilson_interval(k, n, Z95),
+                           "disks_out": [len(r.exits) for r in members],
+                           "n_stop": int(members[0].record["inputs"]["n_stop"])}
+        shown[a] = next((r for r, j in zip(members, jammed) if j), members[0])
+    return table, shown
+
+
+def draw_probability(ax, table: dict) -> None:
+    a = np.array([row["a_over_D"] for row in table.values()])
+    p = np.array([row["jam_probability"] for row in table.values()])
+    lo = np.array([row["interval_95"][0] for row in table.values()])
+    hi = np.array([row["interval_95"][1] for row in table.values()])
+    ax.errorbar(a, p, yerr=[p - lo, hi - p], marker="o", capsize=4, color="#1f77b4",
+                ls="none")
+    for row in table.values():
+        ax.annotate(f"{row['jammed']} of {row['n_seeds']}", (row["a_over_D"],
+                    row["jam_probability"]), textcoords="offset points", xytext=(8, 4),
+                    fontsize=8)
+    ax.set_xlim(a.min() - 1, a.max() + 1)
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_xlabel("hole width a / D")
+    ax.set_ylabel(f"P(jam before {next(iter(table.values()))['n_stop']} disks are out)")
+    ax.set_title("(a) the paper's rule: jamming probability (95% Wilson)", fontsize=9)
+
+
+def main(stem: str, runs: dict, facts: dict) -> None:
+    table, shown = rule_table(runs)
+    arch_run = hopper.load(runs["arch"])
+    pos, ids, arch = arch_of(arch_run)
+    fig, (ax_p, ax_rule, ax_arch) = plt.subplots(1, 3, figsize=(16, 5.2),
+                                                 layout="constrained")
+    draw_probability(ax_p, table)
+    small = shown[min(shown)]
+    rule_pos, _, rule_arch = arch_of(small)
+    rule_jammed = int(small.result["ended"]) == hopper.JAMMED
+    draw_hole(ax_rule, small, rule_pos, rule_arch,
+              f"(b) the paper's rule at {small.a:g} D, t = {small.t[-1]:.2f}: "
+              f"{len(small.exits)} out, " + ("jammed" if rule_jammed else "still flowing"))
+    jammed = int(arch_run.result["ended"]) == hopper.JAMMED
+    draw_hole(ax_arch, arch_run, pos, arch,
+              f"(c) variant, {contact.model_name(arch_run.model)}: {len(arch_run.exits)} out, "
+              + ("jammed, the arch in red" if jammed and arch else
+                 "jammed, no arch found" if jammed else "not jammed"))
+    never = all(row["jammed"] == 0 for row in table.values())
+    fig.suptitle("Arches above a small hole (paper fig 4), e = "
+                 f"{small.model['e']:g}: "
+                 + ("the paper's rule alone never jammed; the arch needs Coulomb friction"
+                    if never else "the paper's rule jams too"), fontsize=11)
     figio.save(fig, stem, {
-        "a_over_D": run.a, "mu": run.model["mu"], "mu_wall": run.model["mu_wall"],
-        "jammed": jammed, "disks_out": len(run.exits),
-        "t_end": float(run.t[-1]),
-        "arch_ids": ids[arch.members].tolist() if arch else [],
-        "arch_size": arch.size if arch else 0,
-        "arch_span_over_D": arch.span_over_D if arch else None,
-        "arch_height_over_D": arch.height_over_D if arch else None,
-        "engines": figio.engines([run.record]),
-        "parameters": run.model,
+        "rule": {"holes": table, "model": contact.model_name(small.model),
+                 "never_jammed": never, "interval": "95% Wilson score interval"},
+        "arch": {"a_over_D": arch_run.a, "model": contact.model_name(arch_run.model),
+                 "mu": arch_run.model["mu"], "mu_wall": arch_run.model["mu_wall"],
+                 "jammed": jammed, "disks_out": len(arch_run.exits),
+                 "t_end": float(arch_run.t[-1]),
+                 "arch_ids": ids[arch.members].tolist() if arch else [],
+                 "arch_size": arch.size if arch else 0,
+                 "arch_span_over_D": arch.span_over_D if arch else None,
+                 "arch_height_over_D": arch.height_over_D if arch else None},
+        "engines": figio.engines([arch_run.record, small.record]),
+        "parameters": small.model,
     })
 
 

@@ -1,9 +1,11 @@
 """Figure `fig6` (paper fig 6): exit velocity against time for several holes.
 
-Roles (workflow/plans/fig6.py): `hole/A`, one decks/hopper.in discharge per
-hole of setting HOLES. Panels: (a) the downward velocity of every exiting
-disk at the hole's plane against time, with its running mean and the
-stages, one row per hole; (b) exit velocity against the square root of the
+Roles (workflow/plans/fig6.py): `hole/A/SEED`, one decks/hopper.in
+discharge per hole of setting HOLES from each settled bed of SEEDS; a
+hole's numbers are the mean over the beds, with the beds' standard error.
+Panels: (a) the downward velocity of every exiting disk at the hole's plane
+against time (the first bed), with its running mean and the stages, one row
+per hole, and the steady mean over the beds; (b) exit velocity against the square root of the
 fill height in the steady stage, with Torricelli's sqrt(2 g h); (c)
 discharge rate; (d) density and alpha = m g D / T in the region above the
 10 D hole (or the middle hole). The paper's velocities (analysis.paper) are
@@ -29,7 +31,8 @@ def draw_exits(ax, run, row, colour) -> None:
             label=f"running mean of {WINDOW}")
     ax.axvspan(row["t1"], row["t2"], color=colour, alpha=0.08)
     ax.hlines(row["v_mean"], row["t1"], row["t2"], color=colour, lw=2,
-              label=f"steady mean {row['v_mean']:.2f} +- {row['v_sem']:.2f}")
+              label=f"steady mean over {row['n_seeds']} beds {row['v_mean']:.2f} "
+                    f"+- {row['v_sem']:.2f}")
     ref = paper.EXIT_VELOCITY.get(int(round(run.a)))
     if ref:
         ax.axhline(ref, color="grey", ls="--", lw=1, label=f"paper {ref}")
@@ -89,10 +92,20 @@ def paper_rows(rows: list[dict], D: float) -> None:
             if ref else None
 
 
+def by_hole(runs: dict) -> tuple[list, list]:
+    """(the first bed's run per hole, the hole's ensemble row), holes in order."""
+    groups = {}
+    for role, d in runs.items():
+        if role.startswith("hole/"):
+            run = hopper.load(d)
+            groups.setdefault(run.a, []).append((run, hopper.steady_summary(run, WINDOW)))
+    holes = sorted(groups)
+    return ([groups[a][0][0] for a in holes],
+            [hopper.ensemble_summary([row for _, row in groups[a]]) for a in holes])
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
-    runs = sorted((hopper.load(d) for role, d in runs.items() if role.startswith("hole/")),
-                  key=lambda r: r.a)
-    rows = [hopper.steady_summary(r, WINDOW) for r in runs]
+    runs, rows = by_hole(runs)
     fig = plt.figure(figsize=(13, 3.0 * len(runs) + 1), layout="constrained")
     grid = fig.add_gridspec(len(runs), 3)
     ax_v = [fig.add_subplot(grid[k, 0]) for k in range(len(runs))]

@@ -1,11 +1,13 @@
 """Figure `fig7` (paper fig 7): a bed fluidized by a vibrated floor, with
 omega far above and far below the collision rate.
 
-Roles (workflow/plans/fig7.py): `FLOOR/OMEGA/A` for each regime on the
-paper's stationary floor and on a moving one, `holed/OMEGA/A` for the
-stationary floor with the 5 D hole. Each row (regime) shows the last frame
-on both floors, the density and temperature profiles (at t = 0 and
-averaged over the second half of the run), and the bed height against time.
+Roles (workflow/plans/fig7.py): `FLOOR/OMEGA/A/SEED` for each regime on
+the paper's stationary floor and on a moving one, `holed/OMEGA/A/SEED` for
+the stationary floor with the 5 D hole, one run per settled bed (SEED). A
+floor's numbers are the mean over its beds with their standard error; its
+pictures are of the first bed. Each row (regime) shows the last frame on
+both floors, the density and temperature profiles (at t = 0 and averaged
+over the second half of the run), and the bed height against time.
 """
 from __future__ import annotations
 
@@ -13,14 +15,19 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from analysis import paper, trajectory, vibration
+from analysis.results import ensemble
 from scripts import figio
 
 FLOOR_COLOURS = {"stationary": "#1f77b4", "moving": "#d62728"}
 HOLED = "stationary, 5 D hole"
+# the numbers a floor's beds are averaged over
+AVERAGED = ("collision_events_rate", "T_initial", "T_final", "expansion", "com_expansion",
+            "collision_rate")
 
 
 def load(runs: dict) -> dict:
-    """{(omega, A_D): {floor label: (summary, traj, model, scene, dir)}}."""
+    """{(omega, A_D): {floor label: [(summary, traj, model, scene, dir), ...
+    one per bed]}}."""
     out = {}
     for role, d in runs.items():
         floor = role.split("/")[0]
@@ -30,8 +37,15 @@ def load(runs: dict) -> dict:
         if floor != "holed" and floor != scene["floor"]:
             raise trajectory.DataError(f"{d}: role {role} is a {floor} floor, the run's is "
                                        f"{scene['floor']}")
-        out.setdefault((scene["omega"], scene["A_D"]), {})[label] = loaded
+        out.setdefault((scene["omega"], scene["A_D"]), {}).setdefault(label, []).append(loaded)
     return out
+
+
+def averaged(members: list) -> dict:
+    """A floor's numbers over its beds (analysis.results.ensemble)."""
+    rows = [{**m[0], "collision_events_rate": collision_events(m[4]),
+             "collision_rate": m[0]["collision_rate_mean"]} for m in members]
+    return ensemble(rows, AVERAGED)
 
 
 def collision_events(d) -> float:
@@ -39,17 +53,16 @@ def collision_events(d) -> float:
     return vibration.collision_events_rate(frames, frame_dt, n)
 
 
-def holed_entry(ax_time, loaded) -> dict:
-    """The holed floor's numbers and its bed height (no snapshot)."""
-    s, traj, model, scene, d = loaded
+def holed_entry(ax_time, members: list) -> dict:
+    """The holed floor's numbers (over its beds) and the first bed's height
+    (no snapshot)."""
+    s, traj, model, scene, d = members[0]
     ax_time.plot(s["t"], s["bed_height"], color="#2ca02c", label=f"{HOLED}: bed height")
     hole = float(trajectory.read_run(d)["inputs"]["a"])
-    return {"Gamma": s["Gamma"], "collision_rate": s["collision_rate_mean"],
-            "collision_events_rate": collision_events(d), "expansion": s["expansion"],
-            "com_expansion": s["com_expansion"], "T_initial": s["T_initial"],
-            "T_final": s["T_final"], "disks_out": s["disks_out"],
+    return {"Gamma": s["Gamma"], "disks_out": [m[0]["disks_out"] for m in members],
             "a_over_D": int(hole) if hole.is_integer() else hole,
-            "t": s["t"], "bed_height": s["bed_height"], "temperature": s["temperature"]}
+            "t": s["t"], "bed_height": s["bed_height"], "temperature": s["temperature"],
+            **averaged(members)}
 
 
 def draw_floor(ax, loaded, floor: str) -> None:
@@ -68,9 +81,10 @@ def draw_floor(ax, loaded, floor: str) -> None:
                  + f"kT {s['T_initial']:.2g} -> {s['T_final']:.2g}", fontsize=9)
 
 
-def floor_entry(row, k: int, loaded, floor: str) -> dict:
-    """One floor of a regime: its snapshot, profiles and bed height drawn,
-    its numbers returned."""
+def floor_entry(row, k: int, members: list, floor: str) -> dict:
+    """One floor of a regime: the first bed's snapshot, profiles and bed
+    height drawn, its numbers (over the beds) returned."""
+    loaded = members[0]
     s, traj, model, scene, d = loaded
     D, L, H = model["D"], scene["L"], scene["H"]
     draw_floor(row[k], loaded, floor)
@@ -84,13 +98,12 @@ def floor_entry(row, k: int, loaded, floor: str) -> dict:
     row[3].plot(prof["temperature"], prof["y"], color=c, label=floor)
     row[4].plot(s["t"], s["bed_height"], color=c, label=f"{floor}: bed height")
     row[4].plot(s["t"], s["com_height"], color=c, ls=":", label=f"{floor}: centre of mass")
-    events = collision_events(d)
+    mean = averaged(members)
+    events = mean["collision_events_rate"]
     return {"Gamma": s["Gamma"], "omega_tau_c": s["omega_tau_c"],
-            "collision_rate": s["collision_rate_mean"], "collision_events_rate": events,
             "omega_tau_c_events": scene["omega"] / events if events > 0 else float("inf"),
-            "expansion": s["expansion"], "com_expansion": s["com_expansion"],
-            "T_initial": s["T_initial"], "T_final": s["T_final"],
-            "e": model["e"], "g": model["g"], "D": D, "L": L, "H": H,
+            **mean, "e": model["e"], "e_t": model["e_t"], "g": model["g"],
+            "D": D, "L": L, "H": H,
             "t_run": scene["t_run"], "kn": model["kn"], "dt": model["dt"],
             "t": s["t"], "bed_height": s["bed_height"], "com_height": s["com_height"],
             "temperature": s["temperature"],

@@ -70,6 +70,6 @@ PILE_MU_ROLL = (0.0, 0.05, 0.2)
 
 
 def pile(shared_scene, engine, mu_roll):
-    return shared_scene("hopper", engine, bed={"side": 20, "dispersity": 0.15},
+    return shared_scene("hopper", engine, bed={"side": 20}, dispersity=0.15,
                         D=SETTLED_D, a=10, mu=MU, mu_wall=MU, mu_roll=mu_roll, t_max=4,
                         t_quiet=0.1)

@@ -133,3 +133,27 @@ def test_polydisperse_disks_do_not_crystallize(settled_bed):
     assert poly["result"]["settled"] == 1
     assert (poly["bed"]["crystalline_fraction"]
             < 0.5 * mono["bed"]["crystalline_fraction"])
+
+
+@pytest.mark.parametrize("engine", ("lammps", "liggghts"))
+def test_a_disk_has_the_mass_of_its_area(settled_bed, shared_scene, engine):
+    """Masses from areas (decks/common/disk_masses.in): a disk of diameter d
+    has the mass m (d/D)^2, on both engines, as drawn (settle) and as read
+    from the bed (a hopper): the engine's total mass equals m sum (d/D)^2 of
+    the diameters it dumps, which with equal masses it would not (a 15%
+    dispersity adds w^2/3 = 0.75% on average); and the contact model is
+    derived for the lightest and the heaviest disk."""
+    small = {"side": 10, "dispersity": 0.15, "dispersity_seed": 7}
+    bed = settled_bed(engine, D=0.025, **small)
+    run = shared_scene("hopper", engine, dispersity=0.15, t_max=0.01,
+                       bed={"side": 10, "dispersity_seed": 7})
+    for rundir in (bed, run):
+        _, traj = trajectory.load_run(rundir)
+        masses = trajectory.read_printed(rundir, "DISK MASSES")
+        d = 2 * traj.radius[0] / masses["D"]
+        assert masses["total"] == pytest.approx(masses["m"] * np.sum(d ** 2), rel=1e-12)
+        assert abs(masses["total"] / (masses["m"] * len(d)) - 1) > 1e-3
+        spread = trajectory.read_printed(rundir, "CONTACT SPREAD")
+        assert spread["m_light"] == pytest.approx(0.85 ** 2)
+        assert spread["m_heavy"] == pytest.approx(1.15 ** 2)
+        assert spread["e_light_pair"] > 0.95 > spread["e_heavy_wall"]

@@ -105,8 +105,8 @@ def test_dispersity_is_part_of_the_disordered_bed():
     wider = figures.runs(fig3, figures.canonical_settings({"PD": "0.2"}))
     assert default[0] == wider[0] and default[1] == wider[1]
     assert default[2] != wider[2]
-    assert "bed.dispersity~0.15" in default[2].name
-    assert "bed.dispersity~0.2" in wider[2].name
+    assert "dispersity~0.15" in default[2].name
+    assert "dispersity~0.2" in wider[2].name
     assert "dispersity" not in default[0].name
 
 

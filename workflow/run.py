@@ -429,6 +429,11 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         outcome = _launch(deck, rundir, engine, np_ranks, variables, echo, resumed)
         if outcome.failure(deck, engine, rundir) and not record_failure:
             raise RunError(outcome.failure(deck, engine, rundir))
+        breach = None if outcome.failure(deck, engine, rundir) else \
+            breach_failure(overlap_peaks(rundir))
+        if breach and not record_failure:
+            raise RunError(f"{rundir}: {breach}")
+        outcome.breach = breach
         return finish(rundir, deck, engine, np_ranks, variables, resumed, outcome)
 
 
@@ -479,6 +484,7 @@ class Outcome:
     cpu: float = 0.0
     command: list = field(default_factory=list)
     refused: str | None = None
+    breach: str | None = None
 
     def failure(self, deck: Path, engine: str, rundir: Path) -> str | None:
         """The failure's one-paragraph description, or None."""
@@ -486,7 +492,7 @@ class Outcome:
         if guard:
             return f"{deck.name} refused its input: {guard}"
         if self.status == 0 and not self.errors:
-            return None
+            return self.breach
         shown = "\n  ".join(self.errors) or ("(the engine printed no error line; "
                                               f"see {rundir / SCREEN})")
         return f"{engine} failed in {rundir} ({exit_status(self.status)}):\n  {shown}"
@@ -571,6 +577,47 @@ def _follow(proc, screen, rundir: Path, echo) -> Outcome:
     return out
 
 
+# a run's largest overlap may exceed the spring's promise, overlap_tol D, by
+# this factor before it counts as a breach (the impact guard derives the
+# spring for vmax; a faster impact than the scene expects breaches it)
+OVERLAP_SLACK = 1.1
+
+
+def overlap_peaks(rundir: Path) -> dict | None:
+    """The largest disk-disk and disk-wall overlap [D] of the run's overlap
+    monitor (overlap.txt), its tolerance, and whether it breached it (more
+    than OVERLAP_SLACK overlap_tol); None for a run without a contact model
+    or a monitor (LAMMPS's own benchmarks, the Lennard-Jones liquid)."""
+    from analysis import trajectory
+    table = rundir / "overlap.txt"
+    try:
+        model = trajectory.read_printed(rundir, "CONTACT MODEL")
+    except trajectory.DataError:
+        return None
+    if not table.is_file() or "overlap_tol" not in model:
+        return None
+    rows = [line.split() for line in table.read_text().splitlines()
+            if line.strip() and not line.startswith("#")]
+    values = [[float(w) for w in row[1:3]] for row in rows if len(row) >= 3]
+    dd = max((v[0] for v in values), default=float("nan")) / model["D"]
+    dw = max((v[1] for v in values), default=float("nan")) / model["D"]
+    worst = max(dd, dw)
+    return {"disk_disk_over_D": dd, "disk_wall_over_D": dw,
+            "overlap_tol": model["overlap_tol"], "samples": len(values),
+            "breach": bool(worst > OVERLAP_SLACK * model["overlap_tol"]),
+            "breach_allowed": bool(model.get("allow_overlap_breach", 0))}
+
+
+def breach_failure(peaks: dict | None) -> str | None:
+    if not peaks or not peaks["breach"] or peaks["breach_allowed"]:
+        return None
+    worst = max(peaks["disk_disk_over_D"], peaks["disk_wall_over_D"])
+    return (f"overlap breach: the largest overlap was {worst:.3g} D, more than "
+            f"{OVERLAP_SLACK:g} x overlap_tol = {OVERLAP_SLACK * peaks['overlap_tol']:.3g} D: "
+            "the spring is too soft for the impacts this run met (raise vmax, lower "
+            "overlap_tol), or pass allow_overlap_breach 1 to record it instead")
+
+
 def finish(rundir, deck, engine, np_ranks, variables, resumed, outcome: Outcome) -> dict:
     """Write done.json (atomically, last): the run counts as finished."""
     record = {
@@ -588,6 +635,8 @@ def finish(rundir, deck, engine, np_ranks, variables, resumed, outcome: Outcome)
     failure = outcome.failure(deck, engine, rundir)
     if failure:
         record["failed"] = failure
+    peaks = overlap_peaks(rundir) if not outcome.refused else None
+    record["peak_overlap"] = peaks
     guard = outcome.refused or refusal(outcome.errors)
     if guard:
         record["refused"] = guard

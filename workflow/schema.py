@@ -229,9 +229,9 @@ class Scene:
         return decks.DECKS / self.deck
 
 
-# a bed is settled with the contact model of the run it starts (its
-# restitution rule too), in the same box
-_BED_SHARES = ("engine", "D", "e", "e_t", "e_t_wall", "g", "m", "L")
+# a bed is settled with the disks and the contact model of the run it
+# starts (its diameters' spread and its restitution rule too), in the same box
+_BED_SHARES = ("engine", "D", "dispersity", "e", "e_t", "e_t_wall", "g", "m", "L")
 SCENES = {s.name: s for s in (
     Scene("settle", "settle.in"),
     Scene("hopper", "hopper.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),

@@ -7,5 +7,5 @@ runs: it imports the schema and other plans, never a figure script, so
 that reading it (the Snakefile does, for every build) starts no plotting.
 """
 FIGURES = ("contact", "settle", "fig1", "fig3", "fig4", "fig5", "fig6", "fig7",
-           "onset", "clogging", "speed_accuracy", "stability_map", "beverloo",
+           "onset", "clogging", "repose", "speed_accuracy", "stability_map", "beverloo",
            "silo_depth", "paper_table", "bench")

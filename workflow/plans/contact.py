@@ -9,7 +9,9 @@ from workflow.figures import Figure, Plan
 SWEPT_SPC = (40, 20, 10, 5, 3, 2, 1.5)   # steps per contact at v = 5
 SWEPT_V = (1, 5, 15)                      # impact speeds at the default dt
 KINDS = ("pair", "wall")
-COLLISION = {"vmax": 15, "copies": 16, "allow_unstable_dt": 1}
+# past the time-step guard a collision may overlap beyond the tolerance:
+# the sweep measures that (allow_overlap_breach)
+COLLISION = {"vmax": 15, "copies": 16, "allow_unstable_dt": 1, "allow_overlap_breach": 1}
 
 
 def default_spc() -> float:

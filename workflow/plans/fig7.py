@@ -9,8 +9,11 @@ in its unit box (H = L = 1) and on a moving floor in a box 2 L tall (room
 for the 11.5 D stroke); collisions counted over the last 0.02 tau as the
 paper counts them (contacts that begin). The omega = 3000 runs again on the
 stationary floor with the 5 D hole the text mentions (disks that fall
-through leave the bed)."""
+through leave the bed). The paper's stationary floor, with and without the
+hole, from each of SEEDS settled beds (their spread is the error of the
+collision rates and temperatures); the moving floor from the first."""
 from workflow.figures import Figure, Plan
+from workflow.plans.fig6 import SEEDS
 
 REGIMES = ({"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
            {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4},
@@ -26,13 +29,21 @@ def regime_name(regime: dict) -> str:
 
 
 def plan(settings: dict) -> list[Plan]:
-    return [Plan("vibrate", {**BOX, **regime, "floor": floor, "H": HEIGHT[floor]},
-                 role=f"{floor}/{regime_name(regime)}")
-            for floor in FLOORS for regime in REGIMES] + \
-        [Plan("vibrate", {**BOX, **regime, "floor": "stationary", "H": HEIGHT["stationary"],
-                          "a": HOLE}, role=f"holed/{regime_name(regime)}")
-         for regime in REGIMES if regime["omega"] == 3000]
+    seeds = settings["seeds"]
+    out = []
+    for regime in REGIMES:
+        for floor in FLOORS:
+            for seed in (seeds if floor == "stationary" else seeds[:1]):
+                out.append(Plan("vibrate", {**BOX, **regime, "floor": floor, "H": HEIGHT[floor],
+                                            "bed.seed": seed},
+                                role=f"{floor}/{regime_name(regime)}/{seed}"))
+        if regime["omega"] == 3000:
+            out += [Plan("vibrate", {**BOX, **regime, "floor": "stationary",
+                                     "H": HEIGHT["stationary"], "a": HOLE, "bed.seed": seed},
+                         role=f"holed/{regime_name(regime)}/{seed}") for seed in seeds]
+    return out
 
 
-FIGURE = Figure("fig7", "paper", plan, script="scripts.fig7",
+FIGURE = Figure("fig7", "paper", plan, script="scripts.fig7", settings={"seeds": SEEDS},
+                expands={"seeds": ("bed.seed",)}, limits={"seeds": 50},
                 description="vibrated floor, omega >> and << the collision rate")

@@ -9,7 +9,8 @@ from workflow.figures import Figure, Plan
 
 OMEGA = 50.0
 A_D_PATH = 0.1
-GAMMA = (0.5, 1, 2, 4, 8)
+# Gamma from 0.8 to 2.0 in steps of 0.1 resolves the onset near Gamma = 1
+GAMMA = (0.5,) + tuple(round(0.8 + 0.1 * k, 1) for k in range(13)) + (4, 8)
 GAMMA_HIGH = (32, 128)       # fixed A only: on to omega tau_c ~ 1
 KT_START = 0.1
 RUN = {"H": 1.5, "t_run": 1, "kT_start": KT_START}

@@ -86,7 +86,8 @@ def knobs(tol: float, spc: float) -> dict:
     """The two knobs of a point; past the time-step guard the guard is
     switched off and the run may blow up: its failure is its result."""
     beyond = 1.0 / spc > MAX_DT_OVER_TC + 1e-12
-    return {"overlap_tol": tol, "steps_per_contact": spc,
+    # a sweep's overlaps are its data: a breach is recorded, not a failure
+    return {"overlap_tol": tol, "steps_per_contact": spc, "allow_overlap_breach": 1,
             **({"allow_unstable_dt": 1, "record_failure": 1} if beyond else {})}
 
 

@@ -45,7 +45,8 @@ def reference_setting() -> tuple[float, float]:
 
 def point(kn_scale: float, spc: float, seed: int, guards_off: bool = True) -> dict:
     v = {"kn_scale": kn_scale, "steps_per_contact": spc, "overlap_tol": TOL, "t_max": T_MAX,
-         "seed": seed, "overlap_every": max(1, int(spc // 4)), "record_failure": 1}
+         "seed": seed, "overlap_every": max(1, int(spc // 4)), "record_failure": 1,
+         "allow_overlap_breach": 1}
     if guards_off:
         v.update(allow_unstable_dt=1, allow_soft_spring=1)
     return v
@@ -63,7 +64,8 @@ def plan(settings: dict) -> list[Plan]:
     out += [Plan("settle", point(*reference_setting(), seed), pin, f"reference/{seed}")
             for seed in SEEDS[1:]]
     out += [Plan("collision", {**COLLISION, "steps_per_contact": s, "allow_unstable_dt": 1,
-                               "record_failure": 1}, pin, f"collision/{s:g}") for s in STEPS]
+                               "allow_overlap_breach": 1, "record_failure": 1}, pin,
+                 f"collision/{s:g}") for s in STEPS]
     out += [Plan("settle", point(k, s, SEEDS[0], guards_off=False), pin, f"guarded/{k:g}/{s:g}")
             for k, s in grid() if outside_guards(k, s)]
     return out
