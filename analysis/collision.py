@@ -116,11 +116,21 @@ def run_summary(rundir) -> dict:
     hits = measure(traj, kind, copies, model["dt"])
     m_eff = model["m"] / 2 if kind == "pair" else model["m"]
     v = float(var["v"])
+    angle = float(var.get("impact_angle") or 0.0)
     e = np.array([h.e for h in hits])
+    t = np.array([h.tangential_ratio for h in hits])
+    vt = v * np.tan(np.radians(angle))
+    lost = np.mean([h.energy_lost for h in hits])
     tc_theory = contact.contact_time(model["kn"], m_eff, model["e"])
     return {
         "engine": record["engine"], "engine_version": record["engine_version"],
         "kind": kind, "v": v, "steps_per_contact": float(var["steps_per_contact"]),
+        "impact_angle": angle, "e_t_target": model.get("e_t", 1.0),
+        "e_t_mean": float(np.mean(t)) if angle else float("nan"),
+        "e_t_worst": float(np.max(np.abs(t / model.get("e_t", 1.0) - 1))) if angle
+        else float("nan"),
+        "energy_lost_over_rule": float(lost / rule_energy_lost(v, vt, model["e"],
+                                                               model.get("e_t", 1.0))),
         "dt_over_tc": model["dt"] / tc_theory, "e_target": model["e"],
         "e_mean": e.mean(), "e_min": e.min(), "e_max": e.max(),
         "contact_time_over_theory": np.mean([h.contact_time for h in hits]) / tc_theory,

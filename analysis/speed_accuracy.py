@@ -18,7 +18,14 @@ The scenes:
   hopper     a = 10 D from the default settled bed: mean exit velocity and
              discharge rate over the window;
   vibrate    Gamma = 3 on a moving floor: the rise of the bed's centre of
-             mass over the last floor periods.
+             mass over the last floor periods;
+  vibrate_fast  fig 7's omega = 3000, A = 0.1 D on the paper's stationary
+             floor: the centre of mass's rise and the granular temperature
+             over the second half of the run;
+  silo       a small constant-head silo (a = 10 D): the flow rate and the
+             outlet's centre velocity over the steady window.
+A point's `scene` is its case (the figure's role names it); `run_scene` the
+deck's scene.
 Errors: against the exact target (collision) or against the stiff limit
 (the others): a straight-line fit of the observable against the softness
 over the points with dt/tc <= FIT_MAX_DT_OVER_TC and overlap_tol <=
@@ -48,10 +55,13 @@ OBSERVABLES = {
     "settle": ("bottom_density", "ordered_layers", "top_height", "rest_time"),
     "hopper": ("v_exit", "rate"),
     "vibrate": ("com_expansion",),
+    "vibrate_fast": ("com_late", "T_late"),
+    "silo": ("W", "v0"),
 }
 HEADLINE = {"collision": ("e_mean", "e_worst"),
             "settle": ("bottom_density", "ordered_layers", "top_height"),
-            "hopper": ("v_exit", "rate"), "vibrate": ("com_expansion",)}
+            "hopper": ("v_exit", "rate"), "vibrate": ("com_expansion",),
+            "vibrate_fast": ("com_late", "T_late"), "silo": ("W", "v0")}
 FIT_MAX_DT_OVER_TC = 0.05
 FIT_MAX_TOL = 0.1
 TOLERANCE = 0.01   # the relative error a setting may make
@@ -115,15 +125,27 @@ def measure_vibrate(d: Path, model: dict, facts: dict) -> dict:
     y_w = np.interp(t, record["t"], record["floor_y"])
     com = traj.pos[frames, :, 1].mean(axis=1) - y_w[frames]
     overlap = settling.read_columns(d / "overlap.txt", 3)
+    s = vibration.summary(traj, record, model, scene, 0.5 * scene["t_run"])
     return {"com_expansion": float(com[1:].mean() / com[0] - 1.0),
             "window": [float(t[frames[1]]), float(t[frames[-1]])],
+            "com_late": s["com_expansion"], "T_late": s["T_final"],
             "max_overlap_over_D": float(np.nanmax(overlap[:, 1:]) / model["D"])}
+
+
+def measure_silo(d: Path, model: dict, facts: dict) -> dict:
+    """The flow rate and the outlet's centre velocity over the steady window
+    (analysis.beverloo.hole_summary of the one run)."""
+    from . import beverloo
+    h = beverloo.hole_summary([beverloo.load(d)])
+    return {"W": h["W"], "v0": h["v0"], "W_err": h["W_err"],
+            "max_overlap_over_D": max(h["peak_overlap_disk_disk_over_D"],
+                                      h["peak_overlap_disk_wall_over_D"])}
 
 
 
 
 MEASURE = {"collision": measure_collision, "settle": measure_settle,
-           "hopper": measure_hopper, "vibrate": measure_vibrate}
+           "hopper": measure_hopper, "vibrate": measure_vibrate, "silo": measure_silo}
 
 
 def measure(rundir: Path, facts: dict) -> dict:
@@ -134,8 +156,14 @@ def measure(rundir: Path, facts: dict) -> dict:
     params = trajectory.read_json(d / "params.json")
     values = params["values"]
     record = trajectory.read_json(d / "done.json")
+    if record.get("refused"):       # refused by its deck before it started
+        return {"scene": params["scene"], "run_scene": params["scene"],
+                "engine": params["engine"], "overlap_tol": float(values["overlap_tol"]),
+                "steps_per_contact": float(values["steps_per_contact"]), "ok": False,
+                "refused": record["refused"], "failure": f"refused: {record['refused']}",
+                "values": {}, "errors": {}}
     model = contact.read_contact_model(d)
-    point = {"scene": params["scene"], "engine": params["engine"],
+    point = {"scene": params["scene"], "run_scene": params["scene"], "engine": params["engine"],
              "overlap_tol": float(values["overlap_tol"]),
              "steps_per_contact": float(values["steps_per_contact"]),
              "kn": model["kn"], "dt": model["dt"], "dt_over_tc": model["dt_over_tc"],
@@ -149,7 +177,7 @@ def measure(rundir: Path, facts: dict) -> dict:
         return point
     point.update(cost.loop_cost(d, model["dt"]))
     try:
-        found = MEASURE[point["scene"]](d, model, facts)
+        found = MEASURE[point["run_scene"]](d, model, facts)
         point.update(errors=found.pop("errors", {}), values=found)
     except (trajectory.DataError, ValueError) as err:
         point.update(ok=False, failure=f"analysis: {err}")
@@ -166,8 +194,11 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
     """(fits, noise, reference) per scene and observable, and set every
     point's errors and labels."""
     fits, noise, ref = {}, {}, {}
-    for scene in ("settle", "hopper", "vibrate"):
+    cases = [c for c in dict.fromkeys(p["scene"] for p in points) if c != "collision"]
+    for scene in cases:
         pts = [p for p in points if p["scene"] == scene and p["ok"]]
+        if not pts:
+            continue
         members = [p for p in pts if is_setting(p, reference)]
         for obs in OBSERVABLES[scene]:
             vals = np.array([p["values"][obs] for p in members], dtype=float)
@@ -289,3 +320,27 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: di
     return {k: out[k] for k in sorted(out, key=lambda k: list(OBSERVABLES).index(k.split()[0]))}
 
 
+
+
+def deck_choices(defaults: dict, decks_of: dict) -> dict:
+    """Per deck, the setting its default must be: the cases that run it
+    (vibrate and vibrate_fast share decks/vibrate.in) each chose their
+    cheapest setting within the tolerance; the deck takes the stiffest
+    spring and the finest time step among them, so that no case gets less
+    than it asked. {deck: {overlap_tol, steps_per_contact, cases}}."""
+    out = {}
+    for case, entry in defaults.items():
+        if " (" in case or case == "collision":
+            continue        # another engine's row; the collision sets no deck
+        choice = entry.get("cheapest_within_tolerance")
+        if not choice:
+            continue
+        deck = decks_of[case]
+        mine = out.setdefault(deck, {"overlap_tol": choice["overlap_tol"],
+                                     "steps_per_contact": choice["steps_per_contact"],
+                                     "cases": []})
+        mine["overlap_tol"] = min(mine["overlap_tol"], choice["overlap_tol"])
+        mine["steps_per_contact"] = max(mine["steps_per_contact"],
+                                        choice["steps_per_contact"])
+        mine["cases"].append(case)
+    return out

@@ -87,21 +87,37 @@ def measure(rundir: Path, label: str) -> dict:
             "run": params["name"]}
 
 
+def speed_units(rows: list[dict]) -> dict:
+    """The machine's calibration: its lj rate over the published one (both
+    on 1 rank, measured in this bench), and the published chute's rate
+    scaled by it: what LAMMPS's granular benchmark would do on this machine."""
+    lj = next(r["atom_steps_per_second"] for r in rows
+              if r["scene"] == "bench_lj" and r["np"] == 1)
+    ratio = lj / PUBLISHED["bench_lj"]["atom_steps_per_second"]
+    return {"lj_over_published": ratio,
+            "chute_lj_scaled": PUBLISHED["chute"]["atom_steps_per_second"] * ratio}
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
     rows = [measure(d, role.rsplit("/", 1)[0]) for role, d in runs.items()]
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
+    units = speed_units(rows)
     for r in rows:
         r["over_chute_same_ranks"] = r["atom_steps_per_second"] / chute[r["np"]] \
             if r["np"] in chute else None
+        # the goal: every scene on one rank at least the chute's per-atom-step
+        # speed, the published chute scaled by this machine's lj
+        r["over_chute_lj_scaled"] = (r["atom_steps_per_second"] / units["chute_lj_scaled"]
+                                     if r["np"] == 1 else None)
         pub = PUBLISHED.get(r["scene"])
         if pub and r["np"] == 1:
             r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
-    report(stem, rows, facts)
+    report(stem, rows, {**facts, "speed_units": units})
 
 
 def report(stem: str, rows: list[dict], facts: dict) -> None:
     print(f"{'configuration':52s} {'ranks':>5s} {'loop s':>8s} {'steps':>9s} "
-          f"{'atom-steps/s':>13s} {'/ chute':>8s} {'neigh/atom':>10s}")
+          f"{'atom-steps/s':>13s} {'/ chute':>8s} {'/ chute*lj':>10s} {'neigh/atom':>10s}")
     for scene in dict.fromkeys(r["scene"] for r in rows):
         ranked = sorted((r for r in rows if r["scene"] == scene),
                         key=lambda r: -r["atom_steps_per_second"])
@@ -109,6 +125,7 @@ def report(stem: str, rows: list[dict], facts: dict) -> None:
             print(f"{r['configuration']:52s} {r['np']:5d} {r['loop_seconds']:8.1f} "
                   f"{r['steps']:9d} {r['atom_steps_per_second']:13.3g} "
                   f"{r['over_chute_same_ranks'] or float('nan'):8.2f} "
+                  f"{r['over_chute_lj_scaled'] or float('nan'):10.2f} "
                   f"{r['neighbours_per_atom'] or float('nan'):10.2f}")
         print(f"{scene}: fastest {ranked[0]['configuration']} on "
               f"{ranked[0]['np']} rank(s)")

@@ -3,11 +3,14 @@
 Roles (workflow/plans/contact.py): `dt/ENGINE/KIND/SPC`, decks/collision.in
 runs with dt/tc swept at v = 5, and `v/ENGINE/KIND/V`, the impact speed
 swept at the contact model's default steps per contact; both engines, both
-contact kinds. Panels:
+contact kinds; `angle/ENGINE/KIND/ANGLE`, the paper's rule on oblique
+collisions at one relative speed. Panels:
 (a) restitution against dt/tc, the mean over contact phases and the range
 of single collisions, per engine and contact kind, with the guard's limit
 and the default; (b) e against impact speed at the default dt;
-(c) contact time and (d) peak overlap against theory.
+(c) contact time and (d) peak overlap against theory; (e) the paper's rule:
+the normal and the tangential restitution against the impact angle, and
+(f) the energy lost against the rule's.
 """
 from __future__ import annotations
 
@@ -86,16 +89,50 @@ def label_axes(axes, rows: list[dict], default: float, limit: float) -> None:
     ax_ov.set_title("(d) peak overlap", fontsize=9)
 
 
+def draw_rule(ax_e, ax_w, rows: list[dict]) -> None:
+    """(e) e and e_t measured over asked, (f) energy lost over the rule's,
+    against the impact angle."""
+    groups = defaultdict(list)
+    for r in rows:
+        groups[(r["engine"], r["kind"])].append(r)
+    for (engine, kind), rs in sorted(groups.items()):
+        colour, marker = STYLE[(engine, kind)]
+        rs = sorted(rs, key=lambda r: r["impact_angle"])
+        angle = [r["impact_angle"] for r in rs]
+        label = f"{engine}, {'disk-disk' if kind == 'pair' else 'disk-floor'}"
+        ax_e.plot(angle, [r["e_mean"] / r["e_target"] - 1 for r in rs], marker=marker,
+                  color=colour, label=f"{label}: normal")
+        ax_e.plot(angle, [r["e_t_mean"] / r["e_t_target"] - 1 for r in rs], marker=marker,
+                  color=colour, ls=":", mfc="none", label=f"{label}: tangential")
+        ax_w.plot(angle, [r["energy_lost_over_rule"] - 1 for r in rs], marker=marker,
+                  color=colour, label=label)
+    for ax in (ax_e, ax_w):
+        ax.axhline(0.0, color="grey", lw=0.8)
+        ax.set_xlabel("impact angle [deg] (relative speed 5 = vmax / 3)")
+    ax_e.axhspan(-0.005, 0.005, color="grey", alpha=0.15, lw=0)
+    ax_e.set_ylabel("restitution measured / asked - 1 (phase mean)")
+    ax_e.set_title("(e) the paper's rule v' = e (v - 2 n (n.v)), no spin:\n"
+                   "normal (solid) and tangential (dotted) restitution; grey: 0.5%", fontsize=9)
+    ax_e.legend(fontsize=6, ncol=2)
+    ax_w.set_ylabel("energy lost / the rule's - 1")
+    ax_w.set_title("(f) energy lost against (1 - e^2) of the relative kinetic energy",
+                   fontsize=9)
+    ax_w.legend(fontsize=6)
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
     by_dir = {d: collision.run_summary(d) for d in dict.fromkeys(runs.values())}
-    rows = list(by_dir.values())
+    oblique = [by_dir[d] for role, d in runs.items() if role.startswith("angle/")]
+    rows = [by_dir[d] for d in dict.fromkeys(d for role, d in runs.items()
+                                             if not role.startswith("angle/"))]
     # the speed sweep runs at the contact model's default steps per contact
     default = next(by_dir[d]["steps_per_contact"] for role, d in runs.items()
                    if role.startswith("v/"))
     limit = rows[0]["max_dt_over_tc"]
-    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
-    draw_groups(axes.ravel(), rows, default)
-    label_axes(axes.ravel(), rows, default, limit)
+    fig, axes = plt.subplots(2, 3, figsize=(16, 8.5))
+    draw_groups(axes[:, :2].ravel(), rows, default)
+    label_axes(axes[:, :2].ravel(), rows, default, limit)
+    draw_rule(axes[0, 2], axes[1, 2], oblique)
     fig.suptitle("Hooke spring-dashpot disks, e = %.2f: how well a soft contact "
                  "reproduces a hard collision" % rows[0]["e_target"])
     fig.tight_layout()
@@ -106,7 +143,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         "max_dt_over_tc": limit,
         "engines": figio.engines([{"engine": r["engine"],
                                    "engine_version": r["engine_version"]} for r in rows]),
-        "points": rows,
+        "points": rows, "rule_points": oblique,
     })
 
 

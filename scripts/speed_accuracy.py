@@ -117,8 +117,8 @@ def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
 
 
 def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts: dict) -> None:
-    """(e) headline observables / stiff limit against dt/tc at the default
-    spring; (f) against the softness at the default dt, with the fits; error
+    """(g) headline observables / stiff limit against dt/tc at the default
+    spring; (h) against the softness at the default dt, with the fits; error
     bars: the noise of one run."""
     styles = {"settle/bottom_density": "C0", "settle/top_height": "C1",
               "hopper/v_exit": "C2", "hopper/rate": "C3", "vibrate/com_expansion": "C5"}
@@ -154,37 +154,42 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts
     ax_dt.axvline(facts["max_dt_over_tc"], color="k", ls="--", lw=1)
     ax_dt.axvline(1 / facts["reference"][1], color="k", ls=":", lw=1)
     ax_dt.set_xlabel("dt / tc")
-    ax_dt.set_title(f"(e) at the default spring (overlap_tol {facts['reference'][0]:g}); "
+    ax_dt.set_title(f"(g) at the default spring (overlap_tol {facts['reference'][0]:g}); "
                     "-- guard, : default", fontsize=8.5)
     ax_kn.axvline(facts["reference"][0], color="k", ls=":", lw=1)
     ax_kn.axvline(rule.FIT_MAX_TOL, color="grey", ls="-.", lw=0.8)
     ax_kn.set_xlabel("softness: overlap_tol (overlap at vmax / D; kn ~ 1/overlap_tol^2)")
-    ax_kn.set_title(f"(f) at dt/tc <= {rule.FIT_MAX_DT_OVER_TC:g}: straight-line fits "
+    ax_kn.set_title(f"(h) at dt/tc <= {rule.FIT_MAX_DT_OVER_TC:g}: straight-line fits "
                     f"(overlap_tol <= {rule.FIT_MAX_TOL:g}), stiff limit +- 1 s.e. at left",
                     fontsize=8.5)
 
 
-def points_of(runs: dict, facts: dict) -> list[dict]:
-    """Every run's measurement (its summary), with the member its role names."""
-    out = []
+def points_of(runs: dict, facts: dict) -> tuple[list[dict], list[dict]]:
+    """(every run's measurement, with the case and member its role names;
+    the points their deck refused, apart)."""
+    out, refused = [], []
     for role in runs:
         point = json.loads(facts["summaries"][role].read_text())
-        point["member"] = role.split("/")[2]
+        point["scene"], _, point["member"] = role.split("/")[:3]
+        if point.get("refused"):
+            refused.append(point)
+            continue
         # JSON keeps a missing number as null; the rule computes with nan
         for key in ("values", "errors"):
             point[key] = {k: float("nan") if v is None else v for k, v in point[key].items()}
         out.append(point)
-    return out
+    return out, refused
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
-    points = points_of(runs, facts)
+    points, refused = points_of(runs, facts)
     fits, noise, _ = rule.references(points, facts["reference"])
     defaults = rule.choose_defaults(points, noise, rule.TOLERANCE, facts)
-    fig, axes = plt.subplots(2, 3, figsize=(17, 10), layout="constrained")
-    for ax, scene, letter in zip(axes.ravel()[:4], rule.OBSERVABLES, "abcd"):
+    fig, axes = plt.subplots(3, 3, figsize=(17, 14.5), layout="constrained")
+    for ax, scene, letter in zip(axes.ravel()[:6], rule.OBSERVABLES, "abcdef"):
         plot_scene(ax, scene, points, noise, defaults, rule.TOLERANCE, letter, facts)
-    plot_slices(axes[1, 1], axes[1, 2], points, fits, noise, facts)
+    plot_slices(axes[2, 0], axes[2, 1], points, fits, noise, facts)
+    axes[2, 2].axis("off")
     grid = facts["grid"]
     skipped_text = "; ".join(
         f"{scene}: " + ", ".join(f"{p['overlap_tol']:g} at tc/{p['steps_per_contact']:g}"
@@ -217,6 +222,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                                    "engine_version": p.get("engine_version")}
                                   for p in points if p["ok"]]),
         "fits": fits, "noise": noise, "defaults": defaults, "points": points,
+        "refused": refused,
+        "deck_choices": rule.deck_choices(defaults, facts["decks"]),
     })
     for scene, d in defaults.items():
         ch, cur = d["cheapest_within_tolerance"], d["current_default"]

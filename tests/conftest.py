@@ -110,3 +110,13 @@ def run_notebook(name: str, **env) -> str:
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
     return result.stdout
+
+
+def edmd_cli(scene, cwd, *args, **variables) -> subprocess.CompletedProcess:
+    """python -m edmd decks/SCENE.in in `cwd`, with every input as the
+    runner passes them (workflow.run.engine_command: the given ones and the
+    decks' defaults), then `args`."""
+    deck = REPO / "decks" / f"{scene}.in"
+    cmd, env = runner.engine_command("edmd", 1, deck, {k: str(v) for k, v in variables.items()})
+    return subprocess.run(cmd + list(args), cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=300)

@@ -22,18 +22,13 @@ import pytest
 
 from analysis import trajectory
 from analysis.settling import read_columns
+from conftest import edmd_cli as cli
 from edmd import inputs
-from workflow import checkpoint
+from workflow import checkpoint, decks, schema
+from workflow import run as runner
 
 REPO = Path(__file__).resolve().parent.parent
 DECKS = REPO / "decks"
-
-
-def cli(scene, cwd, *args, **variables):
-    cmd = [sys.executable, "-m", "edmd", str(DECKS / f"{scene}.in"), *args]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=300)
 
 
 def refused(out, name):
@@ -66,11 +61,36 @@ def test_tapping_and_contact_dumps_are_refused(tmp_path):
 
 
 @pytest.mark.parametrize("variables,name", [
-    ({"e": 1.5}, "e"), ({"t_c": -1}, "t_c"), ({"e_t": 1.2}, "e_t"), ({"e_t": 0}, "e_t"), ({"side": 2.5}, "side"),
-    ({"foo": 1}, "foo"), ({"D": 0.2, "side": 10}, "D"), ({"engine": "lammps"}, "engine"),
+    ({"e": 1.5}, "e"), ({"t_c": -1}, "t_c"), ({"e_t": 1.2}, "e_t"), ({"e_t": 0}, "e_t"),
+    ({"side": 2.5}, "side"), ({"foo": 1}, "foo"), ({"D": 0.2, "side": 10}, "D"),
     ({"collapse_n": 1}, "collapse_n")])
-def test_bad_values_are_refused(tmp_path, variables, name):
-    refused(cli("settle", tmp_path, **variables), name)
+def test_bad_values_are_refused_by_the_runner(tmp_path, variables, name):
+    """The decks' annotated ranges (the schema, before edmd starts) and
+    edmd's own scene checks (a lattice D does not fit), through the runner."""
+    with pytest.raises(runner.RunError) as err:
+        runner.run(DECKS / "settle.in", tmp_path / "run", engine="edmd",
+                       variables={k: str(v) for k, v in variables.items()})
+    assert name in str(err.value) and "Traceback" not in str(err.value)
+
+
+def test_the_kernel_checks_its_own_conditions(tmp_path):
+    """A restitution outside (0, 1] that reaches edmd anyway, a second
+    engine's name, an input left out: refused by name."""
+    refused(cli("settle", tmp_path, "-var", "e", "1.5"), "e")
+    refused(cli("settle", tmp_path, "-var", "engine", "lammps"), "engine")
+    deck = str(DECKS / "settle.in")
+    out = subprocess.run([sys.executable, "-m", "edmd", deck, "-var", "e", "0.9"],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 1 and "not given" in out.stdout
+    assert "Traceback" not in out.stdout + out.stderr
+
+
+def test_soft_inputs_are_refused_before_a_run_is_made():
+    """schema.Run.make refuses them by name for ENGINE=edmd (the make path)."""
+    for name, value in (("overlap_tol", "0.02"), ("mu", "0.3"), ("np", "2")):
+        with pytest.raises(schema.ParameterError) as err:
+            schema.Run.make("settle", {"engine": "edmd", name: value})
+        assert name in str(err.value) and "edmd" in str(err.value)
 
 
 def test_a_bed_of_another_engine_is_refused(tmp_path):
@@ -87,16 +107,17 @@ def test_the_moving_floor_has_no_hole(tmp_path):
 
 
 def test_inputs_module_declares_every_scene():
+    """Every input edmd uses is an annotated input of its deck on edmd, none
+    of them one it refuses; edmd's own come from decks/edmd/contact.in."""
     for scene in inputs.SCENES:
-        specs = inputs.deck_declarations(DECKS / f"{scene}.in")
+        declared = decks.inputs(DECKS / f"{scene}.in", "edmd")
         for name in inputs.used(scene):
-            assert name in specs, f"{scene}: {name} is not an input of its deck on edmd"
+            assert name in declared and declared[name].annotation, \
+                f"{scene}: {name} is not an annotated input of its deck on edmd"
         soft = set(inputs.SOFT_ONLY) | set(inputs.ZERO_ONLY)
         assert not soft & set(inputs.used(scene))
-    # edmd's own defaults come from decks/edmd/contact.in, annotated
-    own = inputs.own_declarations()
+    own = decks.inputs(DECKS / "edmd" / "contact.in", "edmd")
     assert set(inputs.OWN) <= set(own)
-    assert all(own[k][1] for k in inputs.OWN)
 
 
 def test_killed_settle_resumes(tmp_path):
@@ -105,10 +126,9 @@ def test_killed_settle_resumes(tmp_path):
     signature = {"deck": str(DECKS / "settle.in"), "engine": "edmd",
                  "variables": {k: str(v) for k, v in variables.items()}}
     checkpoint.prepare(tmp_path, signature)          # writes attempt.json
-    cmd = [sys.executable, "-m", "edmd", str(DECKS / "settle.in")]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, text=True)
+    cmd, env = runner.engine_command("edmd", 1, DECKS / "settle.in",
+                                     {k: str(v) for k, v in variables.items()})
+    proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while time.time() < deadline:
         ck = checkpoint.read(tmp_path) if (tmp_path / "checkpoint.in").exists() else None
@@ -120,7 +140,8 @@ def test_killed_settle_resumes(tmp_path):
     assert not (tmp_path / "done.json").exists()
     ck = checkpoint.prepare(tmp_path, signature)      # the runner's resume
     assert ck is not None and ck["step"] > 0
-    out = subprocess.run(cmd + ["-var", "resume", "1"], cwd=tmp_path, capture_output=True,
+    out = subprocess.run(cmd + ["-var", "resume", "1"], cwd=tmp_path, env=env,
+                         capture_output=True,
                          text=True, timeout=300)
     assert out.returncode == 0, out.stdout + out.stderr
     (tmp_path / "screen.log").write_text(out.stdout)
@@ -137,3 +158,56 @@ def test_killed_settle_resumes(tmp_path):
     assert np.all(np.diff(events[:, 1]) >= 0)       # the counters went on
     assert "SETTLE RESULT: settled" in out.stdout
     assert not list(tmp_path.glob("checkpoint_*.data"))
+
+
+def test_killed_hopper_resumes(tmp_path):
+    """The hopper's checkpoint carries the parked disks and the exit log."""
+    bed_dir = tmp_path / "bed"
+    bed_dir.mkdir()
+    out = cli("settle", bed_dir, side=8, D=0.09, t_c=1e-4, ke_rest=1e-3, t_max=3)
+    assert out.returncode == 0, out.stdout
+    run = tmp_path / "hopper"
+    run.mkdir()
+    variables = dict(bed=str(bed_dir / "bed.data"), D=0.09, a=3.5, t_max=1.2, t_c=1e-4,
+                     checkpoint_every_t=0.1)
+    signature = {"deck": str(DECKS / "hopper.in"), "engine": "edmd",
+                 "variables": {k: str(v) for k, v in variables.items()}}
+    checkpoint.prepare(run, signature)
+    cmd, env = runner.engine_command("edmd", 1, DECKS / "hopper.in",
+                                     {k: str(v) for k, v in variables.items()})
+    proc = subprocess.Popen(cmd, cwd=run, env=env, stdout=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        ck = checkpoint.read(run) if (run / "checkpoint.in").exists() else None
+        if ck and ck["t"] >= 0.29:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    ck = checkpoint.prepare(run, signature)
+    assert ck is not None
+    out = subprocess.run(cmd + ["-var", "resume", "1"], cwd=run, env=env,
+                         capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stdout + out.stderr
+    (run / "screen.log").write_text(out.stdout)
+    (run / "done.json").write_text(json.dumps({"variables": signature["variables"]}))
+    checkpoint.finish(run, ck)
+    from analysis import hopper
+    h = hopper.load(run)                 # conservation across the resume
+    assert (h.exits.t < ck["t"]).any() and (h.exits.t > ck["t"]).any()
+    assert np.all(np.diff(h.traj.steps) > 0)
+
+
+@pytest.mark.parametrize("scene,variables", [
+    ("settle", dict(side=6, D=0.09, t_max=0.2, t_min=0.1)), ("collision", {})])
+def test_a_run_through_the_runner_finishes(tmp_path, scene, variables):
+    """The runner starts edmd with every input (its own defaults from
+    decks/edmd/contact.in among them) and records the run like any other."""
+    runner.run(DECKS / f"{scene}.in", tmp_path / "run", engine="edmd",
+                   variables={k: str(v) for k, v in variables.items()})
+    done = json.loads((tmp_path / "run" / "done.json").read_text())
+    assert done["engine"] == "edmd" and done["engine_version"].startswith("EDMD")
+    screen = (tmp_path / "run" / "screen.log").read_text()
+    t_c = decks.inputs(DECKS / "edmd" / "contact.in", "edmd")["t_c"].default
+    assert f" t_c {float(t_c):g} " in screen

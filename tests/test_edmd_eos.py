@@ -12,17 +12,17 @@ Henderson's (Mol. Phys. 30, 971 (1975)) g with a fourth-order correction;
 eta = N pi sigma^2 / (4 A) the packing fraction. Tolerance 1% for
 0.2 <= eta <= 0.65; the statistical error of each measured Z (20 blocks in
 time) is stated in the assertion and required below 0.3%. Measured on 900
-disks (make sure of the numbers by `python tests/test_edmd_eos.py`):
+disks (`python tests/test_edmd_eos.py` prints this table):
 
     eta    Z (this run)      Luding    dev     Henderson
-    0.20   1.5682 +- 0.05%   1.5703   -0.13%   1.5703
-    0.35   2.4027 +- 0.08%   2.4018   +0.04%   2.4031
-    0.50   4.1111 +- 0.08%   4.1094   +0.04%   4.1250
-    0.60   6.4658 +- 0.11%   6.4521   +0.21%   6.5312
-    0.65   8.4236 +- 0.12%   8.4085   +0.18%   8.5944 (Henderson 2% high)
+    0.20   1.5719 +- 0.05%   1.5703   +0.11%   1.5703
+    0.35   2.4033 +- 0.07%   2.4018   +0.06%   2.4031
+    0.50   4.1129 +- 0.08%   4.1094   +0.09%   4.1250
+    0.60   6.4618 +- 0.09%   6.4521   +0.15%   6.5312
+    0.65   8.4145 +- 0.09%   8.4085   +0.07%   8.5944 (Henderson 2% high)
 
-(beyond 0.65 the fluid branch ends: at 0.70, Z = 10.57, 7% below it, the
-start of the fluid-hexatic transition).
+(beyond 0.65 the fluid branch ends: at 0.68 Z = 9.86, 1.6% below it, at
+0.70 Z = 10.28, 9% below: the fluid-hexatic transition).
 Maxwell-Boltzmann: from equal speeds in random directions the velocity
 components relax to a Gaussian of variance kT/m (Kolmogorov-Smirnov test,
 p > 0.001 in each of four snapshots 50 collisions per disk apart; the
@@ -128,7 +128,6 @@ def test_energy_is_conserved_under_gravity_in_a_closed_box():
 
 
 if __name__ == "__main__":
-    from math import pi  # noqa: F401
     for eta in ETAS + (0.68, 0.7):
         z, err = measure_Z(eta)
         h = (1 + eta ** 2 / 8) / (1 - eta) ** 2

@@ -12,12 +12,15 @@ g(sigma) from the same equation of state as tests/test_edmd_eos.py
 tangential (1 - e_t^2) T / 2, averaged over the Maxwellian flux.) t0 is fitted
 from sqrt(T0 / T) - 1 = t / t0 over 0 < t <= 2 t0 (T falls ninefold) and
 compared with the Enskog value; six seeds give the mean and its standard
-error. Measured at eta = 0.1 (t0_Enskog / t0_fit):
-    e 0.90 e_t 1:     0.9925 +- 0.0074     e 0.95 e_t 1:     0.9855 +- 0.0037
-    e 0.90 e_t 0.90:  0.9688 +- 0.0052     e 0.95 e_t 0.95:  0.9944 +- 0.0033
+error. Measured at eta = 0.1 (t0_Enskog / t0_fit; `python -m edmd.measure
+haff` prints these and eta = 0.25):
+    e 0.90 e_t 1:     0.9853 +- 0.0068     e 0.95 e_t 1:     0.9870 +- 0.0061
+    e 0.90 e_t 0.90:  0.9617 +- 0.0082     e 0.95 e_t 0.95:  0.9744 +- 0.0047
 (the first-Sonine correction predicts 0.5% and 0.35% slower cooling for
 smooth disks; at eta = 0.25 cooling is 3-5% slower than Enskog: velocity
-correlations). Tolerance 3% for smooth disks, 5% for the paper's e_t = e.
+correlations; the tangential loss (1 - e_t^2) T / 2 assumes a Maxwellian
+at every collision, which the paper's rule cools away from). Tolerance 3%
+for smooth disks, 5% for the paper's e_t = e.
 
 Long times: the state does not stay homogeneous. With 2500 disks at
 e = 0.9 the clustering instability (Goldhirsch & Zanetti, PRL 70, 1619

@@ -13,7 +13,6 @@ import math
 import numpy as np
 import pytest
 
-from edmd import kernel as K
 from edmd.system import Box, Physics, System
 
 REL = 1e-12
@@ -190,7 +189,6 @@ def test_moving_floor_contacts_lie_on_the_floor():
     seen = 0
     while seen < 40:
         before = s.counters()["floor"]
-        st0 = s.state()
         s.run(20.0, max_events=1)
         if s.counters()["floor"] > before:
             t = s.time
@@ -207,17 +205,11 @@ def test_moving_floor_contacts_lie_on_the_floor():
 def test_collision_scene_rule_holds_for_every_copy(tmp_path):
     """decks/collision.in through the kernel (edmd.collision): e and the
     tangential ratio of every copy equal the inputs."""
-    import os
-    import subprocess
-    import sys
     from analysis.settling import read_columns
-    repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    from conftest import edmd_cli
     for kind, angle in (("pair", 35.0), ("wall", 70.0)):
-        out = subprocess.run([sys.executable, "-m", "edmd", f"{repo}/decks/collision.in",
-                              "-var", "kind", kind, "-var", "impact_angle", str(angle),
-                              "-var", "e", "0.8", "-var", "e_t", "0.6", "-var", "e_t_wall", "0.4",
-                              "-var", "copies", "5"], cwd=tmp_path, capture_output=True,
-                             text=True)
+        out = edmd_cli("collision", tmp_path, kind=kind, impact_angle=angle, e=0.8,
+                       e_t=0.6, e_t_wall=0.4, copies=5)
         assert out.returncode == 0, out.stdout + out.stderr
         rows = read_columns(tmp_path / "collisions.txt", 10)
         np.testing.assert_allclose(rows[:, 6], 0.8, rtol=1e-12)

@@ -14,8 +14,6 @@ velocities before and after are its first and last frames.
 """
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +22,7 @@ import pytest
 from analysis import hopper, trajectory, vibration
 from analysis.settling import read_columns
 from analysis.trajectory import DataError
+from conftest import edmd_cli
 
 REPO = Path(__file__).resolve().parent.parent
 DECKS = REPO / "decks"
@@ -36,11 +35,7 @@ BED = dict(side=8, D=0.09, t_c=1e-4, ke_rest=1e-3, t_max=3)
 def run_cli(scene, rundir: Path, **variables):
     """(exit status, screen text) of python -m edmd decks/SCENE.in in rundir."""
     rundir.mkdir(parents=True, exist_ok=True)
-    cmd = [sys.executable, "-m", "edmd", str(DECKS / f"{scene}.in"),
-           "-var", "engine", "edmd", "-var", "decks", str(DECKS)]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
-    out = subprocess.run(cmd, cwd=rundir, capture_output=True, text=True, timeout=300)
+    out = edmd_cli(scene, rundir, **variables)
     (rundir / "screen.log").write_text(out.stdout)
     if out.returncode == 0:
         (rundir / "done.json").write_text(json.dumps({"variables": {k: str(v) for k, v in variables.items()}}))

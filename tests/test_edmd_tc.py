@@ -17,18 +17,15 @@ Cases:
   the command line prints one ERROR line naming the collapse and t_c.
 """
 import math
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import edmd_cli
 from edmd import kernel as K
 from edmd.bench import periodic_gas
 from edmd.system import Box, EngineError, Physics, System
 
-REPO = Path(__file__).resolve().parent.parent
 
 
 def dropped(t_c, e=0.9, h=0.3, R=0.01, g=40.0):
@@ -93,9 +90,7 @@ def test_tc_prevents_the_collapse():
 
 
 def test_command_line_names_the_collapse(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "edmd", str(REPO / "decks" / "settle.in"),
-                          "-var", "side", "6", "-var", "D", "0.1", "-var", "t_c", "0",
-                          "-var", "t_max", "5"], cwd=tmp_path, capture_output=True, text=True)
+    out = edmd_cli("settle", tmp_path, side=6, D=0.1, t_c=0, t_max=5)
     assert out.returncode == 1
     lines = [ln for ln in out.stdout.splitlines() if "ERROR" in ln]
     assert len(lines) == 1 and lines[0].startswith("ERROR: inelastic collapse at t = ")

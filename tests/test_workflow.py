@@ -43,6 +43,7 @@ def test_names_round_trip_for_every_scene(scene_name):
             # input's default, or an input of another engine's decks only
             assert all("${" in spec.lo + spec.hi or "refuses these inputs" in e
                        or "runs on lammps only" in e or "is not an input of scene" in e
+                       or "with Coulomb friction the disks spin" in e
                        for e in errors), errors
             continue
         assert f"{name}{schema.KV}" in run.name
@@ -111,13 +112,16 @@ def test_dispersity_is_part_of_the_disordered_bed():
 
 
 def test_new_values_are_built_beside_the_defaults():
-    """make fig6 D=0.02 HOLES="8 15": runs spelling D~0.02 and a~8, a
-    figure beside the paper's, and the default runs untouched."""
+    """make fig6 D=0.02 HOLES="8 15": runs spelling D~0.02 and a~8, each
+    hole from the three beds, a figure beside the paper's, and the default
+    runs untouched."""
     settings = build.settings_from('D=0.02 HOLES=8\\ 15', None)
     fig6 = figures.figure("fig6")
     runs = figures.runs(fig6, settings)
-    assert [r.name for r in runs] == ["D~0.02_a~8", "D~0.02_a~15"]
-    assert all(r.upstream().name == "D~0.02" for r in runs)
+    beds = ["", "_bed.seed~32452843", "_bed.seed~49979687"]
+    assert [r.name for r in runs] == [f"D~0.02_a~{a}{b}" for a in (8, 15) for b in beds]
+    assert {r.upstream().name for r in runs} == {f"D~0.02{b.replace('_bed.', '_')}"
+                                                 for b in beds}
     [(fig, variant)] = build.figure_targets(["fig6"], settings, "figures")
     assert figures.stem(fig, variant) == Path("figures/fig6/D~0.02_holes~8+15")
     default = figures.runs(fig6, {})

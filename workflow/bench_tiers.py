@@ -1,8 +1,9 @@
 """Benchmark `bench-tiers`: the wall time of each tier of the build, one
 after another from an empty runs directory, as a fresh clone makes them.
 
-    make bench-tiers [RUNS=runs] [TIERS="figures studies beverloo"]
-    python -m workflow.bench_tiers FIGURES/bench_tiers RUNS TIER...
+    make bench-tiers [RUNS=runs] [TIER_ORDER="figures studies beverloo"]
+    python -m workflow.bench_tiers [FIGURES/bench_tiers RUNS TIER...]
+        (default: $FIGURES/bench_tiers $RUNS $TIER_ORDER, as make passes them)
 
 Each tier is `python -m workflow.build TIER` on every core; a tier reuses
 what an earlier one made (the studies read the paper's settled bed), as
@@ -10,8 +11,12 @@ they do on a fresh clone built in this order. Refuses a RUNS that already
 holds any of the tiers' own runs (the times would be those of a partial
 build). Writes
 FIGURES/bench_tiers.json: per tier its wall seconds, the runs it made and
-their engine CPU seconds, where the time went (`profile`), and the
-machine's cores; the README's tier times are read from it. A tier timed
+their engine CPU seconds, its work (`atom_steps`: steps times atoms of every
+engine loop, the engines' own "Loop time" lines) and the loops' core
+seconds (`loop_core_seconds`: loop seconds times ranks), the scheduling
+efficiency (loop core seconds over wall seconds times cores: the share of
+the machine the engines' loops kept busy), where the time went
+(`profile`), and the machine's cores; the README's tier times are read from it. A tier timed
 again replaces its own row; the other tiers' rows are kept (timed alone, a
 later tier would also make the runs an earlier one makes, so time tiers
 in the order above).
@@ -26,8 +31,8 @@ import time
 from pathlib import Path
 
 from analysis import cost
+from analysis.results import plain
 from workflow import build, figures
-from scripts import figio
 
 
 def runs_made(root: Path) -> set[Path]:
@@ -52,20 +57,34 @@ def profile(root: Path, runs: list[Path], figure_names: list[str]) -> dict:
     for d in runs:
         record = json.loads((d / "done.json").read_text())
         try:
-            loop = sum(s for s, _, _ in cost.loop_lines(d))
-        except Exception:
-            loop = 0.0
+            loops = cost.loop_lines(d)
+        except cost.DataError:
+            loops = []
+        loop = sum(s for s, _, _ in loops)
         job = job_seconds(root / ".timing" / d.parent.name / f"{d.name}.tsv")
         rows.append({"run": f"{d.parent.name}/{d.name}", "job_seconds": job,
                      "engine_seconds": record["wall_seconds"], "loop_seconds": loop,
                      "startup_seconds": record["wall_seconds"] - loop,
-                     "runner_seconds": (job - record["wall_seconds"]) if job else None})
+                     "runner_seconds": (job - record["wall_seconds"]) if job else None,
+                     "atom_steps": sum(n * a for _, n, a in loops),
+                     "loop_core_seconds": loop * record.get("np", 1)})
     figs = {name: job_seconds(root / ".timing" / f"figure_{name}.tsv") for name in figure_names}
     total = lambda key: round(sum(r[key] or 0.0 for r in rows), 1)  # noqa: E731
-    return {"loop_seconds": total("loop_seconds"), "startup_seconds": total("startup_seconds"),
+    return {"atom_steps": sum(r["atom_steps"] for r in rows),
+            "loop_core_seconds": total("loop_core_seconds"),
+            "atom_steps_by_scene": by_scene(rows),
+            "loop_seconds": total("loop_seconds"), "startup_seconds": total("startup_seconds"),
             "runner_seconds": total("runner_seconds"),
             "figure_seconds": {k: v for k, v in figs.items() if v is not None},
             "longest_runs": sorted(rows, key=lambda r: -(r["job_seconds"] or 0))[:10]}
+
+
+def by_scene(rows: list[dict]) -> dict:
+    out = {}
+    for r in rows:
+        scene = r["run"].split("/")[0]
+        out[scene] = out.get(scene, 0) + r["atom_steps"]
+    return out
 
 
 def tier_runs(tier: str) -> list:
@@ -86,13 +105,17 @@ def save(stem: Path, rows: list[dict]) -> None:
         rows = [r for r in json.loads(target.read_text())["tiers"] if r["tier"] not in timed] + rows
     rows = sorted(rows, key=lambda r: order.index(r["tier"]) if r["tier"] in order else len(order))
     tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
-    tmp.write_text(json.dumps(figio._plain({"cores": os.cpu_count(), "tiers": rows}),
+    tmp.write_text(json.dumps(plain({"cores": os.cpu_count(), "tiers": rows}),
                               indent=2, sort_keys=True) + "\n")
     os.replace(tmp, target)
 
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        argv = [str(Path(os.environ.get("FIGURES") or "figures") / "bench_tiers"),
+                os.environ.get("RUNS") or "runs",
+                *(os.environ.get("TIER_ORDER") or "figures studies beverloo").split()]
     if len(argv) < 3:
         print("usage: python -m workflow.bench_tiers FIGURES/bench_tiers RUNS TIER...",
               file=sys.stderr)
@@ -114,9 +137,14 @@ def main(argv=None) -> int:
         new = sorted(runs_made(root) - before)
         totals = cost.totals(new)
         names = [f.name for f, _ in build.figure_targets([tier], {}, "figures")]
+        prof = profile(root, new, names)
+        cores = build.machine_cores()
         rows.append({"tier": tier, "wall_seconds": round(wall, 1), "exit_status": done.returncode,
                      "runs_made": len(new), "engine_cpu_seconds": round(totals["engine_cpu_seconds"], 1),
-                     "profile": profile(root, new, names)})
+                     "atom_steps": prof["atom_steps"],
+                     "loop_core_seconds": prof["loop_core_seconds"],
+                     "scheduling_efficiency": prof["loop_core_seconds"] / (wall * cores),
+                     "profile": prof})
         print(f"bench_tiers: {tier}: {wall:.0f} s wall, {len(new)} runs, "
               f"{totals['engine_cpu_seconds']:.0f} engine CPU s (exit {done.returncode})",
               flush=True)

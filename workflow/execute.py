@@ -17,18 +17,26 @@ runs through this schema and runner without Snakemake: `execute` with
 from __future__ import annotations
 
 import argparse
+import hashlib
 import sys
 from pathlib import Path
 
-from workflow import decks, schema
+from workflow import decks, imports, schema
 from workflow import run as runner
 
 
 def digest(run: schema.Run) -> str:
-    """The hash of the deck and every include the run reads: a changed file
-    changes it, and Snakemake reruns the run (its params trigger)."""
-    return decks.digest(run.deck, run.engine, {k: v for k, v in run.values.items()
+    """The hash of the deck and every include the run reads, and for edmd
+    (an engine of this repository) of the engine's modules too: a changed
+    file changes it, and Snakemake reruns the run (its params trigger)."""
+    deck = decks.digest(run.deck, run.engine, {k: v for k, v in run.values.items()
                                                if v is not None})
+    if run.engine != schema.HARD_ENGINE:
+        return deck
+    h = hashlib.sha256(deck.encode())
+    for path in imports.code_files("edmd.__main__"):
+        h.update(str(path.relative_to(imports.REPO)).encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()[:16]
 
 
 def execute(run: schema.Run, root: Path | str, echo=None, upstream: bool = False) -> dict:

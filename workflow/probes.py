@@ -44,8 +44,8 @@ PROBES = (
     Probe("make fig1 HOLES=8", "build", (("fig1",), "HOLES=8"), "changes none of its runs"),
     Probe("make fig6 ENGINE=gromacs", "build", (("fig6",), "ENGINE=gromacs"),
           "engine must be one of"),
-    Probe("make fig6 ENGINE=liggghts bed.seed=12", "build",
-          (("fig6",), "ENGINE=liggghts bed.seed=12"), "needs a prime > 10000"),
+    Probe("make fig5 ENGINE=liggghts bed.seed=12", "build",
+          (("fig5",), "ENGINE=liggghts bed.seed=12"), "needs a prime > 10000"),
     # the decks' own guards, judged before anything runs
     Probe("make settle D=0.04", "build", (("settle",), "D=0.04"),
           "does not fit the square lattice"),

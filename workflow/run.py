@@ -86,7 +86,7 @@ TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
 THERMO_LINE = re.compile(r"^\s*\d+\s+[-+\d.eE]")
 PROGRESS_SECONDS = 5.0
 GRID_LINE = re.compile(r"(\d+) by (\d+) by (\d+) MPI processor grid")
-VERSION_LINE = re.compile(r"^(LAMMPS|LIGGGHTS) \((.*)\)\s*$")
+VERSION_LINE = re.compile(r"^(LAMMPS|LIGGGHTS|EDMD) \((.*)\)\s*$")
 # the relative tolerance of a bed's diameters against the run's D
 BED_DIAMETER_TOL = 0.02
 
@@ -117,9 +117,17 @@ def lammps_paths() -> tuple[Path, Path, Path]:
 def engine_command(engine: str, np_ranks: int, deck: Path,
                    variables: dict[str, str]) -> tuple[list[str], dict]:
     """The command line and environment that run `deck` on `engine`."""
+    if engine == schema.HARD_ENGINE:
+        variables = hard_disk_inputs(deck, variables)
     deck_vars = {"engine": engine, "decks": str(DECKS), **variables}
     var_args = [a for k, v in deck_vars.items() for a in ("-var", k, str(v))]
     env = dict(os.environ)
+    if engine == schema.HARD_ENGINE:
+        # edmd is a Python package of this repository; the run directory is
+        # its working directory, so the repository goes on its path
+        env["PYTHONPATH"] = os.pathsep.join(
+            p for p in (str(REPO), env.get("PYTHONPATH", "")) if p)
+        return [sys.executable, "-m", "edmd", str(deck)] + var_args, env
     if engine == "lammps":
         lmp, mpirun, libdir = lammps_paths()
         env["LD_LIBRARY_PATH"] = os.pathsep.join(
@@ -142,6 +150,22 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         # containers often forbid the cross-memory attach OpenMPI tries first
         env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
     return launcher + exe + var_args, env
+
+
+def hard_disk_inputs(deck: Path, variables: dict[str, str]) -> dict[str, str]:
+    """Every input of `deck` on edmd that has a value, given (checked) or
+    the deck's default: edmd reads no deck, so it takes them all from here.
+    The soft-contact inputs edmd refuses are left out at their defaults
+    (Run.make refuses them when given: schema.check_hard)."""
+    from edmd import inputs as hard
+    declared = decks.inputs(deck, schema.HARD_ENGINE)
+    specs = {k: schema.Spec.from_declaration(d) for k, d in declared.items() if d.annotation}
+    values = schema.resolve(specs, {k: v for k, v in variables.items() if k in specs},
+                            schema.HARD_ENGINE)
+    values.update(variables)
+    return {k: v for k, v in values.items()
+            if v is not None and k not in decks.RESERVED
+            and (k in variables or (k not in hard.SOFT_ONLY and k not in hard.ZERO_ONLY))}
 
 
 # ---- checks before anything starts ------------------------------------------------
@@ -207,7 +231,7 @@ def check_bed(bed: Path, engine: str, values: dict, given: dict) -> None:
     # both write "LAMMPS data file via write_data, version ..."; LIGGGHTS's
     # version names it
     writer = None if not first.startswith("LAMMPS data file") else \
-        "liggghts" if "LIGGGHTS" in first else "lammps"
+        "liggghts" if "LIGGGHTS" in first else "edmd" if "EDMD" in first else "lammps"
     if writer is None:
         raise RunError(f"-v bed {bed}: not a data file written by write_data "
                        f"(first line: {first[:60]!r})")

@@ -39,9 +39,11 @@ from pathlib import Path
 
 from workflow import decks, guards
 
-# the soft-disk (DEM) engines; the event-driven hard-disk engine is edmd
+# the soft-disk (DEM) engines, and the paper's own method: the event-driven
+# hard-disk engine edmd (edmd/), for the scenes it holds
 SOFT_ENGINES = ("lammps", "liggghts")
-ENGINES = SOFT_ENGINES
+HARD_ENGINE = "edmd"
+ENGINES = SOFT_ENGINES + (HARD_ENGINE,)
 # the engines' whole numbers (counts, steps, seeds) are 32-bit
 INT_MAX = 2147483647
 DEFAULT_NAME = "default"
@@ -237,16 +239,16 @@ SCENES = {s.name: s for s in (
     Scene("hopper", "hopper.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),
     Scene("vibrate", "vibrate.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),
     Scene("collision", "collision.in"),
-    Scene("silo", "silo.in"),
+    Scene("silo", "silo.in", engines=SOFT_ENGINES),
     Scene("fluid", "fluid_hopper.in", engines=("lammps",)),
     # the chute benchmark from a flowing state, and the run that makes it
     Scene("chute_start", "chute.in", engines=("lammps",)),
     Scene("chute", "chute.in", upstream="chute_start", link="state",
           inherit=("engine", "nx", "ny", "layers"), engines=("lammps",), output="state.data"),
     Scene("bench_lj", "bench_lj.in", engines=("lammps",)),
-    Scene("slide", "slide.in"),
-    Scene("floor_kick", "floor_kick.in"),
-    Scene("floor_probe", "floor_probe.in"),
+    Scene("slide", "slide.in", engines=SOFT_ENGINES),
+    Scene("floor_kick", "floor_kick.in", engines=SOFT_ENGINES),
+    Scene("floor_probe", "floor_probe.in", engines=SOFT_ENGINES),
 )}
 
 
@@ -315,6 +317,21 @@ def effective_default(specs_: dict[str, Spec], values: dict, name: str) -> str |
     value of the input its default names."""
     spec = specs_[name]
     return values.get(spec.refers) if spec.refers else spec.default
+
+
+def check_hard(given: dict, np_ranks: int) -> None:
+    """The inputs hard disks cannot honour (edmd/inputs.py says why, input
+    by input), refused by name; and one rank (edmd runs serially)."""
+    from edmd import inputs
+    for name, value in given.items():
+        if name in inputs.SOFT_ONLY:
+            raise ParameterError(f"{name} = {value} is not an input of the hard-disk engine "
+                                 f"edmd: {inputs.SOFT_ONLY[name]}")
+        if name in inputs.ZERO_ONLY:
+            raise ParameterError(f"{name} = {value}: edmd takes only {name} = 0: "
+                                 f"{inputs.ZERO_ONLY[name]}")
+    if np_ranks != 1:
+        raise ParameterError(f"np = {np_ranks}: edmd runs on one core (np = 1)")
 
 
 # the inputs of Coulomb friction, and the tangential rule of disks without
@@ -399,6 +416,8 @@ class Run:
                 if not _same(u_values[k], effective_default(u_specs, u_values, k))))
             check_tangential(dict(upstream_given), u_values)
         run = cls(scene_name, given, upstream_given, values)
+        if engine == HARD_ENGINE:
+            check_hard(dict(given), run.np)
         if s.upstream:
             run.upstream()        # checks the inherited values against its deck
         run.check_guards()
@@ -408,8 +427,8 @@ class Run:
         """The deck's own guards on these values, before any engine starts
         (workflow.guards); a run that records its failure (a sweep mapping
         where runs fail) is refused by its runner instead, which records it."""
-        if self.record_failure:
-            return
+        if self.record_failure or self.engine == HARD_ENGINE:
+            return          # edmd judges its own inputs when it starts
         deck_values = {k: v for k, v in self.values.items() if k not in RUNNER_INPUTS}
         found = guards.refusal(self.deck, self.engine, deck_values)
         if found is not None:

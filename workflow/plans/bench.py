@@ -1,31 +1,47 @@
-"""Benchmark `bench`: the scenes per atom-step, on both engines and 1 and 2
-ranks, against LAMMPS's own benchmarks as published and this machine: the
-settling run (gran/hooke, pair granular with the same frictionless contact,
-LIGGGHTS hooke/stiffness), the constant-head silo at the size of `make
-beverloo`, LAMMPS's bench/in.chute from a flowing state made once by the
-deck's own start (CHUTE_STATE; not remade), and bench/in.lj (the machine's
-calibration). Every setting, NP too, leaves the benchmark alone."""
+"""Benchmark `bench`: the scenes per atom-step at the settings the decks and
+figures use, against LAMMPS's own benchmarks as published and this machine:
+the settling run with the paper's rule (LAMMPS gran/hooke, LAMMPS pair
+granular holding the same rule, LIGGGHTS hooke/stiffness); the discharge
+through 10 D with each tangential model (the paper's rule, frictionless,
+Coulomb friction, rolling resistance on the polydisperse bed, as fig 3 and
+`repose` drain it); the vibrated bed on both floors at fig 7's omega = 3000;
+the constant-head silo at the size of `make beverloo`; LAMMPS's
+bench/in.chute from a flowing state made once by the deck's own start
+(CHUTE_STATE; not remade), and bench/in.lj (the machine's calibration). One
+rank each, and the settling run, the silo and the chute on two. Every
+setting, NP too, leaves the benchmark alone."""
 from workflow.figures import ALL_PINNED, Figure, Plan
+from workflow.plans import models
 
 RANKS = (1, 2)
 SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "steps_per_contact": 10}
 CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
 CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
-CONFIGURATIONS = (   # (scene, label, inputs)
-    ("settle", "LAMMPS gran/hooke", {}),
-    ("settle", "LAMMPS granular (frictionless hooke)", {"lammps_pair": "granular"}),
-    ("settle", "LIGGGHTS hooke/stiffness", {"engine": "liggghts"}),
-    ("silo", "LAMMPS silo (tiled, rcb)", SILO),
-    ("silo", "LIGGGHTS silo (static split)", {**SILO, "engine": "liggghts"}),
-    ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}),
-    ("bench_lj", "LAMMPS lj (calibration)", LJ),
+HOPPER = {"a": 10, "t_max": 0.3}
+VIBRATE = {"A_D": 0.1, "omega": 3000, "t_run": 0.05, "kT_start": 1.4, "e": 0.97}
+CONFIGURATIONS = (   # (scene, label, inputs, ranks)
+    ("settle", "LAMMPS gran/hooke, the paper's rule", {}, RANKS),
+    ("settle", "LAMMPS granular, the paper's rule", {"lammps_pair": "granular"}, (1,)),
+    ("settle", "LIGGGHTS hooke/stiffness, the paper's rule", {"engine": "liggghts"}, (1,)),
+    ("hopper", "hopper, the paper's rule", HOPPER, (1,)),
+    ("hopper", "hopper, frictionless", {**HOPPER, "e_t": 1}, (1,)),
+    ("hopper", "hopper, Coulomb friction", {**HOPPER, **models.inputs("coulomb")}, (1,)),
+    ("hopper", "hopper, rolling resistance", {**HOPPER, **models.inputs("coulomb"),
+                                              "mu_roll": 0.1, "dispersity": 0.15}, (1,)),
+    ("vibrate", "vibrate, moving floor", {**VIBRATE, "floor": "moving", "H": 2}, (1,)),
+    ("vibrate", "vibrate, stationary floor", {**VIBRATE, "floor": "stationary", "H": 1},
+     (1,)),
+    ("silo", "LAMMPS silo (tiled, rcb)", SILO, RANKS),
+    ("silo", "LIGGGHTS silo (static split)", {**SILO, "engine": "liggghts"}, RANKS),
+    ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}, RANKS),
+    ("bench_lj", "LAMMPS lj (calibration)", LJ, RANKS),
 )
 
 
 def plan(settings: dict) -> list[Plan]:
     return [Plan(scene, {**inputs, "np": n}, ALL_PINNED | {"np"}, f"{label}/{n}")
-            for scene, label, inputs in CONFIGURATIONS for n in RANKS]
+            for scene, label, inputs, ranks in CONFIGURATIONS for n in ranks]
 
 
 def facts(settings: dict) -> dict:

@@ -34,7 +34,18 @@ HOPPER = {"a": 10, "t_max": HOPPER_T_MAX}
 HOPPER_WINDOW = (0.15, HOPPER_T_MAX)
 VIBRATE_GAMMA, VIBRATE_OMEGA = 3.0, 50.0
 VIB_PERIODS = 2
-SCENES = ("collision", "settle", "hopper", "vibrate")
+# fig 7's fast floor: omega = 3000 on the paper's stationary floor, from its
+# hot start, in its unit box
+VIBRATE_FAST = {"A_D": 0.1, "omega": 3000, "t_run": 0.2, "kT_start": 1.4, "e": 0.97,
+                "H": 1, "floor": "stationary"}
+# a small constant-head silo, swept on a grid of its own (its runs cost the
+# most): long enough for a steady window after sqrt(A/g)
+SILO = {"N": 2500, "width": 40, "a": 10, "t_run": 0.6}
+SILO_GRID = tuple((t, s) for t in (0.01, 0.0316, 0.1) for s in (20, 10, 5))
+# a case of the sweep and the scene (deck) it runs
+CASES = {"collision": "collision", "settle": "settle", "hopper": "hopper",
+         "vibrate": "vibrate", "vibrate_fast": "vibrate", "silo": "silo"}
+SCENES = tuple(dict.fromkeys(CASES.values()))
 
 
 def contact_default(name: str) -> float:
@@ -61,7 +72,9 @@ def relative_cost(tol: float, spc: float) -> float:
 
 
 def grid(scene: str, engine: str = "lammps") -> list[tuple[float, float]]:
-    """(overlap_tol, steps_per_contact) of a scene's sweep."""
+    """(overlap_tol, steps_per_contact) of a case's sweep."""
+    if scene == "silo":
+        return list(SILO_GRID)
     tols = LIGGGHTS_TOLS if engine == "liggghts" else TOLS
     pts = [(t, s) for t in tols for s in STEPS
            if scene == "collision" or relative_cost(t, s) <= MAX_RELATIVE_COST]
@@ -72,12 +85,13 @@ def grid(scene: str, engine: str = "lammps") -> list[tuple[float, float]]:
 
 def skipped() -> dict:
     out = {}
-    for scene in ("settle", "hopper", "vibrate"):
+    for scene in ("settle", "hopper", "vibrate", "vibrate_fast"):
         out[scene] = [{"overlap_tol": t, "steps_per_contact": s,
                        "relative_cost": relative_cost(t, s)}
                       for t in TOLS for s in STEPS
                       if relative_cost(t, s) > MAX_RELATIVE_COST]
-    out["vibrate"].append({"overlap_tol": STIFF_TOL, "steps_per_contact": REFERENCE[1],
+    for scene in ("vibrate", "vibrate_fast"):
+        out[scene].append({"overlap_tol": STIFF_TOL, "steps_per_contact": REFERENCE[1],
                            "relative_cost": relative_cost(STIFF_TOL, REFERENCE[1])})
     return out
 
@@ -91,11 +105,11 @@ def knobs(tol: float, spc: float) -> dict:
             **({"allow_unstable_dt": 1, "record_failure": 1} if beyond else {})}
 
 
-def _point(scene: str, params: dict, tol: float, spc: float, member: str = "sweep",
+def _point(case: str, params: dict, tol: float, spc: float, member: str = "sweep",
            engine: str = "lammps") -> Plan:
     pin = frozenset({"engine", "overlap_tol", "steps_per_contact"})
-    role = f"{scene}/{engine}/{member}/{tol:g}/{spc:g}"
-    return Plan(scene, {**params, **knobs(tol, spc)}, pin, role)
+    role = f"{case}/{engine}/{member}/{tol:g}/{spc:g}"
+    return Plan(CASES[case], {**params, **knobs(tol, spc)}, pin, role)
 
 
 def plan(settings: dict) -> list[Plan]:
@@ -112,6 +126,16 @@ def plan(settings: dict) -> list[Plan]:
     out += [_point("vibrate", vibrate_settings(), t, s) for t, s in grid("vibrate")]
     out += [_point("vibrate", {**vibrate_settings(), "bed.seed": seed}, *REFERENCE,
                    f"bed seed {seed}") for seed in SEEDS[1:]]
+    # a spring too soft for the fast floor is refused by its deck (the floor's
+    # period must hold 10 contacts): recorded, not an error of the build
+    fast = {**VIBRATE_FAST, "record_failure": 1}
+    out += [_point("vibrate_fast", fast, t, s) for t, s in grid("vibrate_fast")]
+    out += [_point("vibrate_fast", {**VIBRATE_FAST, "bed.seed": seed}, *REFERENCE,
+                   f"bed seed {seed}") for seed in SEEDS[1:]]
+    # (a coarse step lets an exit fall past its check: refused, recorded)
+    out += [_point("silo", {**SILO, "record_failure": 1}, t, s) for t, s in grid("silo")]
+    out += [_point("silo", {**SILO, "seed": seed}, *REFERENCE, f"seed {seed}")
+            for seed in SEEDS[1:]]
     return out
 
 
@@ -125,8 +149,8 @@ def facts(settings: dict) -> dict:
     """What the figure and its measurements need to know of the plan and
     the decks (they import neither)."""
     return {"reference": REFERENCE, "max_dt_over_tc": MAX_DT_OVER_TC,
-            "scene_defaults": {s: scene_default(s) for s in SCENES},
-            "decks": {s: schema.scene(s).deck for s in SCENES},
+            "scene_defaults": {c: scene_default(s) for c, s in CASES.items()},
+            "decks": {c: schema.scene(s).deck for c, s in CASES.items()},
             "grid": {"overlap_tol": TOLS, "stiff_overlap_tol": STIFF_TOL,
                      "steps_per_contact": STEPS, "liggghts_overlap_tol": LIGGGHTS_TOLS,
                      "max_relative_cost": MAX_RELATIVE_COST},
@@ -135,7 +159,9 @@ def facts(settings: dict) -> dict:
                        "hopper": {**HOPPER, "window": HOPPER_WINDOW, "jitter": JITTER,
                                   "jitter_seeds": JITTER_SEEDS},
                        "vibrate": {**vibrate_settings(), "Gamma": VIBRATE_GAMMA,
-                                   "averaged_over_periods": VIB_PERIODS}}}
+                                   "averaged_over_periods": VIB_PERIODS},
+                       "vibrate_fast": {**VIBRATE_FAST, "averaged_over": "the second half"},
+                       "silo": {**SILO, "grid": SILO_GRID}}}
 
 
 FIGURE = Figure("speed_accuracy", "studies", plan, script="scripts.speed_accuracy",
