@@ -36,7 +36,7 @@ export MPLBACKEND := Agg
 BUILD = $(PY) -m workflow.build --from-make
 
 FIGURE_TARGETS := contact settle fig1 fig3 fig4 fig5 fig6 fig7 onset clogging repose \
-                  speed-accuracy stability-map beverloo silo-depth paper-table
+                  speed-accuracy stability-map beverloo silo-depth paper-table hard-vs-soft
 TIERS := figures studies fidelity all
 
 .PHONY: help venv liggghts $(FIGURE_TARGETS) $(TIERS) run bench bench-tiers test \

@@ -57,6 +57,18 @@ def wilson_interval(k: int, n: int, z: float = 1.0) -> tuple[float, float]:
     return (lo, hi)
 
 
+def difference_interval(k1: int, n1: int, k2: int, n2: int, z: float = 1.96
+                        ) -> tuple[float, float]:
+    """The interval of p2 - p1 for two binomial proportions k/n from their
+    Wilson intervals at z (Newcombe's hybrid score interval, Stat. Med. 17,
+    873, 1998, method 10)."""
+    p1, p2 = k1 / n1, k2 / n2
+    l1, u1 = wilson_interval(k1, n1, z)
+    l2, u2 = wilson_interval(k2, n2, z)
+    d = p2 - p1
+    return (d - float(np.hypot(p2 - l2, u1 - p1)), d + float(np.hypot(u2 - p2, p1 - l1)))
+
+
 def avalanche_sizes(outcome: Outcome) -> np.ndarray:
     """Disks out between consecutive jams of a stirred run: from the hole's
     opening to the first jam, then between one tap and the next jam. The

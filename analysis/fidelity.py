@@ -64,8 +64,8 @@ def vibrate_numbers(d: Path) -> dict:
     key = regime_key(trajectory.read_run(d)["inputs"])
     count = paper.VIBRATED_COLLISIONS[key]
     s, traj, model, scene = vibration.load(d)
-    frames, frame_dt, n = vibration.read_contact_pairs(d)
-    rate = vibration.collision_events_rate(frames, frame_dt, n)
+    rate = vibration.window_collision_rate(d)
+    n = traj.n_atoms
     # the paper's count of collisions, each of two disks: N rate / 2 per T
     t_count = count / (0.5 * n * rate) if rate > 0 else float("nan")
     T_at = float(np.interp(t_count, s["t"], s["temperature"])) \

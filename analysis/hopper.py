@@ -327,6 +327,9 @@ def steady_summary(run: HopperRun, window: int = 25) -> dict:
         "steady_fraction": steady["n"] / run.traj.n_atoms,
         "stages": stats, "t1": stages.t1, "t2": stages.t2,
         "n_out": len(run.exits), "N": run.traj.n_atoms,
+        # the head the discharge starts from, in hole widths and box widths
+        "fill_start_over_a": float(run.fill_heights[0] / (run.a * D)),
+        "fill_start_over_width": float(run.fill_heights[0] / run.scene["L"]),
     }
 
 
@@ -390,7 +393,8 @@ def ensemble_summary(rows: list[dict]) -> dict:
     from .results import ensemble
     n = len(rows)
     out = {**rows[0], **ensemble(rows, ("v_mean", "v_over_sqrt_ga", "depth_slope", "rate",
-                                        "steady_fraction"))}
+                                        "steady_fraction", "fill_start_over_a",
+                                        "fill_start_over_width"))}
     out["v_sem"] = out.pop("v_mean_sem")
     out["depth_slope_err"] = out.pop("depth_slope_sem")
     out["exit_sem"] = float(np.sqrt(np.mean([r["v_sem"] ** 2 for r in rows])) / np.sqrt(n))

@@ -63,6 +63,35 @@ def mean_interval(values, level: float = 0.95) -> dict:
             "n": n, "level": level}
 
 
+def unpaired_difference(a, b, level: float = 0.95) -> dict:
+    """mean(b) - mean(a) of two independent samples (two engines' seeds):
+    Welch's interval at `level` (Welch-Satterthwaite degrees of freedom),
+    the difference relative to mean(a), and whether it is resolved (its
+    interval excludes 0). nan with fewer than two values on a side."""
+    from scipy import stats
+    a, b = (np.asarray(x, dtype=float) for x in (a, b))
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    out = {"difference": float("nan"), "sem": float("nan"), "interval": [float("nan")] * 2,
+           "relative": float("nan"), "relative_interval": [float("nan")] * 2,
+           "n": [int(a.size), int(b.size)], "level": level, "resolved": False}
+    if a.size < 2 or b.size < 2:
+        return out
+    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
+    sem = float(np.sqrt(va + vb))
+    diff = float(b.mean() - a.mean())
+    if sem > 0:
+        dof = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
+        half = float(stats.t.ppf(0.5 + level / 2, dof) * sem)
+    else:
+        half = 0.0
+    lo, hi = diff - half, diff + half
+    ref = float(a.mean())
+    out.update(difference=diff, sem=sem, interval=[lo, hi], resolved=bool(lo > 0 or hi < 0))
+    if ref != 0:
+        out.update(relative=diff / ref, relative_interval=[lo / ref, hi / ref])
+    return out
+
+
 def paired_difference(a, b, level: float = 0.95) -> dict:
     """b - a over pairs (the same seed under two settings): mean_interval of
     the differences, and whether it is resolved (its interval excludes 0)."""

@@ -163,6 +163,8 @@ def measure(rundir: Path, facts: dict) -> dict:
                 "refused": record["refused"], "failure": f"refused: {record['refused']}",
                 "values": {}, "errors": {}}
     model = contact.read_contact_model(d)
+    if model.get("hard"):
+        return measure_hard(d, params, model, record, facts)
     point = {"scene": params["scene"], "run_scene": params["scene"], "engine": params["engine"],
              "overlap_tol": float(values["overlap_tol"]),
              "steps_per_contact": float(values["steps_per_contact"]),
@@ -184,6 +186,23 @@ def measure(rundir: Path, facts: dict) -> dict:
     return point
 
 
+def measure_hard(d: Path, params: dict, model: dict, record: dict, facts: dict) -> dict:
+    """A hard-disk reference run (edmd): its values and cost; no knobs (its
+    overlap_tol and steps_per_contact are 0: no spring, no time step)."""
+    point = {"scene": params["scene"], "run_scene": params["scene"], "engine": params["engine"],
+             "overlap_tol": 0.0, "steps_per_contact": 0.0, "hard": True,
+             "ok": not record.get("failed"), "failure": None, "values": {}, "errors": {},
+             "engine_version": record["engine_version"], "np": record["np"]}
+    point.update(cost.loop_cost(d, model["dt"]))
+    try:
+        found = MEASURE[point["run_scene"]](d, model, facts)
+        found.pop("errors", None)
+        point["values"] = found
+    except (trajectory.DataError, ValueError) as err:
+        point.update(ok=False, failure=f"analysis: {err}")
+    return point
+
+
 # ---- references, noise, errors ----------------------------------------------------
 def is_setting(p: dict, setting) -> bool:
     return (math.isclose(p["overlap_tol"], setting[0])
@@ -196,7 +215,7 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
     fits, noise, ref = {}, {}, {}
     cases = [c for c in dict.fromkeys(p["scene"] for p in points) if c != "collision"]
     for scene in cases:
-        pts = [p for p in points if p["scene"] == scene and p["ok"]]
+        pts = [p for p in points if p["scene"] == scene and p["ok"] and not p.get("hard")]
         if not pts:
             continue
         members = [p for p in pts if is_setting(p, reference)]
@@ -224,12 +243,48 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
                 p["errors"][obs] = err
     for p in points:
         p["labels"] = {}
+        if p.get("hard"):
+            continue
         for obs in OBSERVABLES[p["scene"]]:
             n = noise.get(f"{p['scene']}/{obs}", {}).get("relative_noise", 0.0)
             err = p["errors"].get(obs, float("nan")) if p["ok"] else float("nan")
             p["errors"][obs] = err
             p["labels"][obs] = sweep.label(err, n)
     return fits, noise, ref
+
+
+def hard_reference(points: list[dict], fits: dict) -> dict:
+    """Per case and observable with hard-disk runs (edmd): their mean and
+    95% interval over the members, the soft stiff limit minus it (relative
+    to it, with the two standard errors in quadrature: the model's own
+    error, which no setting of the knobs removes) and every soft point's
+    error against it (`errors_vs_hard`); and the hard runs' cost."""
+    from . import results
+    out = {}
+    for scene in dict.fromkeys(p["scene"] for p in points if p.get("hard")):
+        hard = [p for p in points if p["scene"] == scene and p.get("hard") and p["ok"]]
+        if not hard:
+            continue
+        entry = {"cost_s_per_tau": results.mean_interval([p["cost_s_per_tau"] for p in hard]),
+                 "observables": {}}
+        for obs in OBSERVABLES[scene]:
+            h = results.mean_interval([p["values"][obs] for p in hard])
+            row = {"hard": h}
+            fit = fits.get(f"{scene}/{obs}")
+            if fit and np.isfinite(h["mean"]) and h["mean"] != 0:
+                rel = fit["y0"] / h["mean"] - 1
+                err = abs(fit["y0"] / h["mean"]) * math.hypot(
+                    fit["y0_err"] / fit["y0"] if fit["y0"] else 0.0,
+                    h["sem"] / h["mean"] if np.isfinite(h["sem"]) else 0.0)
+                row["stiff_limit_over_hard_minus_1"] = {"value": rel, "error": err,
+                                                        "resolved": bool(abs(rel) > 2 * err)}
+            entry["observables"][obs] = row
+            for p in points:
+                if p["scene"] == scene and not p.get("hard") and p["ok"]:
+                    p.setdefault("errors_vs_hard", {})[obs] = sweep.relative_error(
+                        p["values"][obs], h["mean"])
+        out[scene] = entry
+    return out
 
 
 # the scenes that start from the settled bed at rest: its spring must be no

@@ -92,6 +92,33 @@ def restitution_errors(rundir: Path) -> tuple[float, float, float]:
     return float(abs(err.mean())), float(np.abs(err).max()), float(e.max())
 
 
+COLLAPSE = "inelastic collapse at t = "
+
+
+def collapse_time(failure: str) -> float:
+    """When a hard-disk run collapsed [T], from its recorded failure (edmd's
+    "ERROR: inelastic collapse at t = T: ..."); nan for any other ending."""
+    if COLLAPSE not in failure:
+        return float("nan")
+    return float(failure.split(COLLAPSE, 1)[1].split()[0].rstrip(":,"))
+
+
+def collapse_point(d: Path, values: dict) -> dict:
+    """A hard-disk gas run of the collapse map: its (e, eta, t_c), how it
+    ended (finished, inelastic collapse at t, or its event budget spent)
+    and the collisions per disk it made (its last GAS row, or its events)."""
+    failed = trajectory.read_json(d / "done.json").get("failed") or ""
+    t_end = collapse_time(failed)
+    outcome = "collapse" if np.isfinite(t_end) else "budget" if "event limit" in failed else \
+        "failed" if failed else "finished"
+    events = settling.read_columns(d / "events.txt", 10) if (d / "events.txt").exists() else None
+    n = int(trajectory.read_printed(d, "GAS PARAMETERS")["N"])
+    per_disk = float(2 * events[-1, 1] / n) if events is not None and len(events) else float("nan")
+    return {"kind": "collapse", "e": float(values["e"]), "eta": float(values["eta"]),
+            "t_c": float(values["t_c"]), "outcome": outcome, "t_collapse": t_end,
+            "collisions_per_disk": per_disk, "message": failed.strip().splitlines()[-1:]}
+
+
 def measure(rundir: Path, facts: dict) -> dict:
     """A run of the map by what it is: a collision's restitution errors, a
     guarded run's verdict (refused before its first step, and the guard's
@@ -99,6 +126,8 @@ def measure(rundir: Path, facts: dict) -> dict:
     d = Path(rundir)
     params = trajectory.read_json(d / "params.json")
     values = params["values"]
+    if params["scene"] == "gas":
+        return collapse_point(d, values)
     if params["scene"] == "collision":
         return {"kind": "collision", "steps_per_contact": float(values["steps_per_contact"]),
                 "restitution": restitution_errors(d)}

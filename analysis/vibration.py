@@ -148,13 +148,32 @@ def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int
     return frames, info["every"] * info["dt"], int(info["n_disks"])
 
 
-def collision_rate(contacts_per_disk: np.ndarray, tc: float) -> np.ndarray:
-    """Collisions per disk per unit time [1/T] from the mean number of
-    disk-disk contacts a disk has: a binary collision keeps a disk in
-    contact for tc, so the fraction of time in contact, z, equals rate * tc.
-    Enduring contacts count as collisions too, so in a bed at rest this is
-    an upper bound, not a rate."""
-    return np.asarray(contacts_per_disk) / tc
+def window_collision_rate(rundir: str | Path) -> float:
+    """Disk-disk collisions per disk per unit time [1/T] over a vibrate.in
+    run's last contacts_window, counted as the paper counts them, as
+    events: soft disks, the contacts that begin (contacts.dump); hard disks
+    (edmd), the collisions the engine counted over the window (its VIBRATE
+    COLLISIONS line)."""
+    from . import trajectory
+    if trajectory.read_printed(rundir, "CONTACT MODEL").get("hard"):
+        c = trajectory.read_printed(rundir, "VIBRATE COLLISIONS")
+        return float(2.0 * c["disk_disk"] / (c["n_disks"] * c["window"]))
+    frames, frame_dt, n = read_contact_pairs(rundir)
+    return collision_events_rate(frames, frame_dt, n)
+
+
+def collision_rate(contacts: np.ndarray, model: dict) -> np.ndarray:
+    """Disk-disk collisions per disk per unit time [1/T] from vibrate.txt's
+    contacts column. Soft disks: the column is the mean number of contacts
+    a disk has, and a binary collision keeps a disk in contact for tc_dd,
+    so the fraction of time in contact, z, equals rate * tc (enduring
+    contacts count as collisions too, so in a bed at rest this is an upper
+    bound, not a rate). Hard disks (edmd, `hard 1` in its CONTACT MODEL
+    line) touch for no time: edmd counts the collisions themselves and its
+    column is this rate already."""
+    if model.get("hard"):
+        return np.asarray(contacts, dtype=float)
+    return np.asarray(contacts) / model["tc_dd"]
 
 
 def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
@@ -173,7 +192,7 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
     edges = height_bins(H, D)
     temp = np.array([bed_temperature(p[k, 1] - yw, v[k], edges, m)
                      for p, v, k, yw in zip(traj.pos, traj.vel, bed, y_w)])
-    rate = collision_rate(record["contacts"], model["tc_dd"])
+    rate = collision_rate(record["contacts"], model)
     late = t >= t_from
     late_rec = record["t"] >= t_from
     rate_late = float(rate[late_rec].mean())
@@ -205,3 +224,24 @@ def load(rundir: str | Path, t_from_fraction: float = 0.5, m: float = 1.0):
     record = read_record(rundir / "vibrate.txt")
     s = summary(traj, record, model, scene, t_from_fraction * scene["t_run"], m)
     return s, traj, model, scene
+
+
+def onset_bracket(gamma, fluid) -> dict:
+    """The onset of fluidization along one path of Gamma = A omega^2 / g [-]:
+    `first_fluid`, the smallest Gamma from which every bed on the grid is
+    fluid, and `last_at_rest`, the grid point below it (nan where the grid
+    does not bracket the onset: no bed fluid at its top, or fluid from its
+    first point)."""
+    order = np.argsort(np.asarray(gamma, dtype=float))
+    g = np.asarray(gamma, dtype=float)[order]
+    f = np.asarray(fluid, dtype=bool)[order]
+    out = {"last_at_rest": float("nan"), "first_fluid": float("nan")}
+    if g.size == 0 or not f[-1]:
+        return out
+    # the last bed at rest: every point above it is fluid
+    rest = np.flatnonzero(~f)
+    k = rest[-1] + 1 if rest.size else 0
+    out["first_fluid"] = float(g[k])
+    if k > 0:
+        out["last_at_rest"] = float(g[k - 1])
+    return out

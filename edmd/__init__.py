@@ -6,7 +6,7 @@ as a third engine of this project beside LAMMPS and LIGGGHTS.
     python -m edmd.bench                          (events per second)
 
 runs the scene named by the deck's stem (settle, hopper, vibrate,
-collision) in the working directory and writes the files the LAMMPS decks
+collision, gas) in the working directory and writes the files the LAMMPS decks
 write for it (edmd/io.py), plus events.txt (collision counts per frame).
 Its inputs, and the soft-contact inputs it refuses, are in edmd/inputs.py;
 its own defaults in decks/edmd/contact.in.
@@ -14,7 +14,7 @@ its own defaults in decks/edmd/contact.in.
 Modules: kernel (numba: prediction, calendar, cell list, collision rules),
 system (state and geometry), inputs (what it takes and refuses), io
 (writers), run (what every scene shares: frames, screen lines,
-checkpoints), settle, hopper, vibrate, collision (the scenes), bench.
+checkpoints), settle, hopper, vibrate, collision, gas (the scenes), bench.
 Units: L = m = kT = 1 as in the decks; every time written is step * tick
 (tick: an input, 1e-6 by default; events themselves are at exact times).
 
@@ -27,12 +27,8 @@ is elastic when either disk collided (with anything) less than t_c before.
 A run that collapses (collapse_n consecutive collisions of one disk less
 than collapse_dt apart) stops with "ERROR: inelastic collapse ...".
 
-Measured (2 shared cores, tests/test_edmd_*.py and the report of this
-engine): 1.2-1.4e6 events/s for the paper's 900-disk bed at rest, 1.1-1.2e6
-for a dense elastic fluid (packing 0.65), 3.3e6 for a dilute gas (0.05).
-The paper's bed settles with t_c = 1e-5 ... 1e-4 (3e-4 and more stay warm);
-a bed at rest costs 4e7-8e7 events per unit time at t_c = 3e-5 ... 1e-4,
-2e8-6e8 at 1e-5, and more as it cools further (its collisions come ever
-faster, nearly all of them TC-elastic).
+Its speed (events per second, `make bench`) is in figures/bench.json; how
+its results differ from the soft engines' on the same inputs, and how they
+depend on t_c, in figures/hard_vs_soft.json (`make hard-vs-soft`).
 """
 __version__ = "0.1.0"

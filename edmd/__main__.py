@@ -1,7 +1,7 @@
 """The command line: python -m edmd DECK -var NAME VALUE -var NAME VALUE ...
 
 Runs the scene named by DECK's stem (decks/settle.in, hopper.in,
-vibrate.in, collision.in; the deck itself is never read as commands) in the
+vibrate.in, collision.in, gas.in; the deck itself is never read as commands) in the
 working directory, which is the run directory. Prints first
 `EDMD (hm-edmd VERSION, numba VERSION)`, then the scene's tagged lines and
 progress rows, and at the end `Loop time of ...` and `EDMD EVENTS: ...`.
@@ -57,6 +57,8 @@ def main(argv=None) -> int:
         from edmd import hopper as mod
     elif scene == "vibrate":
         from edmd import vibrate as mod
+    elif scene == "gas":
+        from edmd import gas as mod
     else:
         from edmd import collision as mod
     try:

@@ -72,7 +72,8 @@ def run(v: dict) -> int:
         rng = np.random.default_rng(v["jitter_seed"])
         vel += rng.normal(0.0, v["jitter"] * math.sqrt(g * D), (n, 2))
     box = Box(width=L, lid=L, floor="fixed", hole=(geo["hole_lo"], geo["hole_hi"]),
-              exit_y=geo["exit_y"], y_lo=geo["exit_y"] - 2.0 * D, y_hi=L)
+              exit_y=geo["exit_y"], y_lo=geo["exit_y"] - 2.0 * D, y_hi=L,
+              side_clearance=v["wall_clearance"] * D)
     radius = bed["diameter"] / 2.0
     system = System(bed["pos"], vel, radius, bed["mass"], box, physics(v))
     say(contact_model(v))

@@ -29,7 +29,7 @@ CONTACT_IN = DECKS / "edmd" / "contact.in"
 SHARED = ("e", "e_t", "e_t_wall", "D", "m", "g")
 # edmd's own (decks/edmd/contact.in)
 OWN = ("t_c", "collapse_dt", "collapse_n", "max_events", "tick",
-       "v_floor_min", "checkpoint_every_t")
+       "v_floor_min", "checkpoint_every_t", "wall_clearance")
 # set by the runner
 RUNNER = ("engine", "decks", "resume")
 
@@ -46,9 +46,13 @@ SCENES = {
                "jitter", "jitter_seed", "allow_unsettled_bed", "dispersity", "stir_Gamma",
                "stir_A_D", "stir_cycles"),
     "vibrate": ("bed", "A_D", "omega", "floor", "L", "H", "kT_start", "kT_start_seed",
-                "t_run", "frames_per_t", "a", "allow_unsettled_bed", "dispersity"),
+                "t_run", "frames_per_t", "a", "allow_unsettled_bed", "dispersity",
+                "contacts_window"),
     # g is taken and not applied: decks/collision.in applies no gravity
     "collision": ("kind", "v", "impact_angle", "copies", "dispersity", "dispersity_seed"),
+    # g and dispersity are taken to be refused unless 0 (edmd/gas.py)
+    "gas": ("side", "eta", "kT", "seed", "t_equil", "t_run", "samples_per_t", "frames_per_t",
+            "dispersity", "dispersity_seed"),
 }
 
 # refused whenever given: they configure the soft contact model or its time step
@@ -84,11 +88,9 @@ ZERO_ONLY = {
     "mu_roll": "rolling resistance: edmd's disks do not spin",
     "n_stirs": "tapping the silo with a time-dependent gravity: edmd's gravity is "
                "constant (flights are exact parabolas)",
-    "contacts_window": "contacts.dump, the pairs in contact: a hard contact lasts no "
-                       "time; the collision counts are in events.txt and in vibrate.txt's "
-                       "contacts_per_disk column (collisions per disk per unit time)",
-    "contacts_every": "the step of contacts.dump, which edmd does not write "
-                      "(see contacts_window)",
+    "contacts_every": "the step of contacts.dump, the pairs in contact, which edmd does "
+                      "not write: a hard contact lasts no time; edmd counts the collisions "
+                      "of the contacts_window exactly (the VIBRATE COLLISIONS line)",
 }
 
 

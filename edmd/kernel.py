@@ -83,7 +83,9 @@ EV_RECHECK = -15
 P_LX, P_LY, P_G, P_E, P_ET, P_ETW, P_TC = 0, 1, 2, 3, 4, 5, 6
 P_HLO, P_HHI, P_CATCH, P_EXIT, P_A, P_OM, P_VFMIN = 7, 8, 9, 10, 11, 12, 13
 P_CDT, P_GX0, P_GY0, P_CW, P_CH, P_HORIZON = 14, 15, 16, 17, 18, 19
-NP_ = 20
+# the side walls stand P_SC outside x = 0 and x = P_LX (Box.side_clearance)
+P_SC = 20
+NP_ = 21
 # int parameters IP
 IP_PERIODIC, IP_FLOOR, IP_HOLE, IP_LID, IP_SIDES, IP_CATCH, IP_EXIT = 0, 1, 2, 3, 4, 5, 6
 IP_NX, IP_NY, IP_CAP, IP_CN = 7, 8, 9, 10
@@ -443,13 +445,13 @@ def predict(i, t, S, I, EVT, EVK, EVC, heap, hpos, cell_n, cell_m, P, IP):
     # side walls and lid
     if IP[IP_SIDES] != 0:
         if vx < 0.0:
-            h = x - r
+            h = x - r + P[P_SC]
             s = (h if h > 0.0 else 0.0) / (-vx)
             if t + s < best:
                 best = t + s
                 bk = EV_LEFT
         elif vx > 0.0:
-            h = LX - r - x
+            h = LX + P[P_SC] - r - x
             s = (h if h > 0.0 else 0.0) / vx
             if t + s < best:
                 best = t + s

@@ -47,6 +47,7 @@ def contact_model(v: dict) -> str:
     words = ["hard", 1, "e", v["e"], "e_t", v["e_t"], "e_t_wall", v["e_t_wall"],
              "D", v["D"], "m", v["m"], "g", v["g"], "t_c", v["t_c"], "dt", v["tick"],
              "collapse_dt", v["collapse_dt"], "collapse_n", v["collapse_n"],
+             "wall_clearance", v["wall_clearance"],
              "mu", 0, "mu_wall", 0, "mu_roll", 0, "friction", 0,
              # as the soft decks say it: 1 the tangential restitution rule
              # is on (e_t or e_t_wall < 1), 0 none; disks never spin

@@ -70,7 +70,8 @@ def run(v: dict) -> int:
     pos = np.column_stack([(k % side + 0.5) * spacing, (k // side + 0.5) * spacing])
     rng = np.random.default_rng(v["seed"])
     vel = rng.normal(0.0, 1.0, (n, 2)) * np.sqrt(v["kT"] / mass)[:, None]
-    box = Box(width=L, lid=L, floor="fixed", y_lo=0.0, y_hi=L)
+    box = Box(width=L, lid=L, floor="fixed", y_lo=0.0, y_hi=L,
+              side_clearance=v["wall_clearance"] * D)
     system = System(pos, vel, diam / 2.0, mass, box, physics(v))
     tick = v["tick"]
     say(contact_model(v))

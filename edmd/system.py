@@ -52,6 +52,11 @@ class Box:
     height: float | None = None
     y_lo: float | None = None       # the cell grid's extent in y
     y_hi: float | None = None
+    # the side walls stand this far outside x = 0 and x = width [L]: a row
+    # of width/D disks between walls exactly width apart has no free length
+    # (its collision rate diverges), which soft disks never meet (they
+    # overlap); the scenes set it from wall_clearance (decks/edmd/contact.in)
+    side_clearance: float = 0.0
 
 
 @dataclass
@@ -128,6 +133,7 @@ class System:
         P = np.zeros(K.NP_)
         IP = np.zeros(K.NIP, dtype=np.int64)
         P[K.P_LX] = b.width
+        P[K.P_SC] = b.side_clearance
         P[K.P_LY] = (b.height if b.periodic else (b.lid if b.lid is not None else np.inf))
         P[K.P_G] = ph.g
         P[K.P_E], P[K.P_ET], P[K.P_ETW] = ph.e, ph.e_t, ph.e_t_wall
@@ -309,7 +315,8 @@ class System:
         x, y = st[:, 0], st[:, 1]
         worst = [-np.inf]
         if b.sides:
-            worst += [np.max(r - x), np.max(x + r - b.width)]
+            c = b.side_clearance
+            worst += [np.max(r - x - c), np.max(x + r - b.width - c)]
         if b.lid is not None:
             worst.append(np.max(y + r - b.lid))
         if b.floor != "none":

@@ -68,7 +68,7 @@ def run(v: dict) -> int:
     catch_y = -0.3 * L if hole else None
     box = Box(width=L, lid=H, floor=floor, hole=(geo["hole_lo"], geo["hole_hi"]) if hole else None,
               catch_y=catch_y, A=A, omega=omega, v_floor_min=v["v_floor_min"],
-              y_lo=catch_y if hole else 0.0, y_hi=H)
+              y_lo=catch_y if hole else 0.0, y_hi=H, side_clearance=v["wall_clearance"] * D)
     system = System(bed["pos"], vel, radius, mass, box, physics(v))
     tick = v["tick"]
     say(contact_model(v))
@@ -110,10 +110,22 @@ def run(v: dict) -> int:
         events.row(t, system)
         thermo.row(step, t, y_w, ke, ycm)
 
+    # the collision count of the last contacts_window (the paper's count
+    # over its last 0.02): the disk-disk collisions between its start and
+    # the end, exact; the soft decks dump the contacts instead
+    window = int(round(v["contacts_window"] / tick))
+    if window > nsteps:
+        raise GuardError(f"contacts_window = {fmt(v['contacts_window'])} is longer than the "
+                         f"run (t_run = {fmt(v['t_run'])})")
+    window_start = nsteps - window if window > 0 else None
+    window_count = {}
     record(0)
     step = 0
     while step < nsteps:
         nxt = min(step + spf, nsteps)
+        if window_start is not None and step < window_start <= nxt:
+            run_to(system, window_start * tick, v)
+            window_count["start"] = system.counters()["disk_disk"]
         run_to(system, nxt * tick, v)
         if nxt % spf == 0:
             record(nxt)
@@ -124,5 +136,10 @@ def run(v: dict) -> int:
                    float(np.sum(mass * system.state(nsteps * tick)[:, 1]) / mass.sum()))
     for f in (dump, record_t, overlap, events):
         f.close()
+    if window_start is not None:
+        if window_start == 0:
+            window_count["start"] = 0
+        say(f"VIBRATE COLLISIONS: window {fmt(window * tick)} disk_disk "
+            f"{system.counters()['disk_disk'] - window_count['start']} n_disks {n}")
     clock.finish(nsteps, n)
     return 0

@@ -36,7 +36,10 @@ RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 
-rundir = Path(os.environ.get("VIBRATE_RUN", figures.role_run("fig7", "stationary/3000/0.1").path(RUNS)))
+# the first of fig 7's seeds, on the paper's stationary floor, omega = 3000, A = 0.1 D
+first_seed = figures.figure("fig7").settings["seeds"][0]
+rundir = Path(os.environ.get("VIBRATE_RUN", figures.role_run(
+    "fig7", f"stationary/3000/0.1/{first_seed}").path(RUNS)))
 s, traj, model, scene = vibration.load(rundir)
 D, L, H = model["D"], scene["L"], scene["H"]
 print(f"{scene['floor']} floor: A = {scene['A_D']:g} D, omega = {scene['omega']:g}, "

@@ -15,14 +15,14 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import hopper
+from analysis import contact, hopper
 from scripts import figio
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
     cases = {"granular": hopper.load(runs["granular"]), "fluid": hopper.load(runs["fluid"])}
     curves = {name: hopper.depth_curve(run) for name, run in cases.items()}
-    labels = {"granular": f"frictionless disks, e = {cases['granular'].model['e']:g}",
+    labels = {"granular": f"disks, {contact.model_name(cases['granular'].model)}",
               "fluid": f"Lennard-Jones liquid, T = {cases['fluid'].model['T']:g}"}
     fig, (ax_t, ax_h) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     for k, (name, run) in enumerate(cases.items()):

@@ -20,7 +20,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import EllipseCollection
 from matplotlib.colors import ListedColormap
 
-from analysis import hopper, structure
+from analysis import contact, hopper, structure
 from scripts import figio
 
 BAND_ROWS = 3
@@ -67,8 +67,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                  (0, np.percentile(speed, 98)))
     fig.colorbar(coll, ax=axes[2], label="speed |v|", shrink=0.7)
     frame_axes(axes[2], run, f"(c) speed at t = {run.t[k]:.2f}: the active region")
-    fig.suptitle(f"Discharge through a {run.a:g} D hole, frictionless disks, "
-                 f"e = {run.model['e']:g}, g = {run.model['g']:g}; "
+    fig.suptitle(f"Discharge through a {run.a:g} D hole, {contact.model_name(run.model)}, "
+                 f"g = {run.model['g']:g}; "
                  f"{run.record['engine']}", fontsize=11)
     figio.save(fig, stem, {
         "a_over_D": run.a, "times": [run.t[k] for k in frames],

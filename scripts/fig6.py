@@ -17,7 +17,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import hopper, paper
+from analysis import contact, hopper, paper
 from scripts import figio
 
 WINDOW = 25
@@ -119,7 +119,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     above = hopper.above_hole_series(min(runs, key=lambda r: abs(r.a - 10)))
     if ax_s is not None:
         draw_above(ax_s, above)
-    fig.suptitle(f"Exit velocity of frictionless disks, e = {runs[0].model['e']:g}, "
+    fig.suptitle(f"Exit velocity of disks with {contact.model_name(runs[0].model)}, "
                  f"g = {runs[0].model['g']:g}, D = {runs[0].model['D']:g} L, "
                  f"{runs[0].record['engine']}", fontsize=11)
     paper_rows(rows, runs[0].model["D"])

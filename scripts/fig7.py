@@ -43,14 +43,9 @@ def load(runs: dict) -> dict:
 
 def averaged(members: list) -> dict:
     """A floor's numbers over its beds (analysis.results.ensemble)."""
-    rows = [{**m[0], "collision_events_rate": collision_events(m[4]),
+    rows = [{**m[0], "collision_events_rate": vibration.window_collision_rate(m[4]),
              "collision_rate": m[0]["collision_rate_mean"]} for m in members]
     return ensemble(rows, AVERAGED)
-
-
-def collision_events(d) -> float:
-    frames, frame_dt, n = vibration.read_contact_pairs(d)
-    return vibration.collision_events_rate(frames, frame_dt, n)
 
 
 def holed_entry(ax_time, members: list) -> dict:
@@ -104,7 +99,7 @@ def floor_entry(row, k: int, members: list, floor: str) -> dict:
             "omega_tau_c_events": scene["omega"] / events if events > 0 else float("inf"),
             **mean, "e": model["e"], "e_t": model["e_t"], "g": model["g"],
             "D": D, "L": L, "H": H,
-            "t_run": scene["t_run"], "kn": model["kn"], "dt": model["dt"],
+            "t_run": scene["t_run"], "kn": model.get("kn"), "dt": model["dt"],
             "t": s["t"], "bed_height": s["bed_height"], "com_height": s["com_height"],
             "temperature": s["temperature"],
             "profile_y": prof["y"], "profile_density": prof["density"],

@@ -100,7 +100,9 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                 continue
             c = curve(pts)
             draw_curve(axes, c, path, floor, facts)
-            data["curves"][f"{path}/{floor}"] = {**c, "at_rest": c["T"] < AT_REST_T}
+            data["curves"][f"{path}/{floor}"] = {
+                **c, "at_rest": c["T"] < AT_REST_T,
+                "onset": vibration.onset_bracket(c["Gamma"], c["T"] >= AT_REST_T)}
     label_axes(axes)
     fig.suptitle("Onset of fluidization along fixed omega and fixed A", fontsize=11)
     figio.save(fig, stem, data)

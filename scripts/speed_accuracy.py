@@ -95,8 +95,12 @@ def scene_title(scene: str, d: dict, tolerance: float) -> str:
 
 
 def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
-               tolerance: float, letter: str, facts: dict) -> None:
+               tolerance: float, letter: str, facts: dict, hard: dict) -> None:
     top = 3.0
+    if scene in hard:
+        c = hard[scene]["cost_s_per_tau"]
+        ax.axvline(c["mean"], color="k", lw=1.5, ls="-.",
+                   label=f"edmd, the hard disks themselves: {c['mean']:.3g} s per tau")
     for engine in ("lammps", "liggghts"):
         pts = [p for p in points if p["scene"] == scene and p["engine"] == engine
                and p["member"] == "sweep"]
@@ -116,7 +120,8 @@ def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
     ax.legend(fontsize=6, loc="lower left")
 
 
-def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts: dict) -> None:
+def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts: dict,
+                hard: dict) -> None:
     """(g) headline observables / stiff limit against dt/tc at the default
     spring; (h) against the softness at the default dt, with the fits; error
     bars: the noise of one run."""
@@ -146,6 +151,12 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts
             ax_kn.plot(s, (y0 + fit["slope"] * s) / y0, color=c, lw=1)
         ax_kn.errorbar([0.0035 * shift], [1.0], yerr=[fit["y0_err"] / abs(y0)], color=c,
                        capsize=3, marker="_")
+        h = hard.get(scene, {}).get("observables", {}).get(obs, {}).get("hard")
+        if h and np.isfinite(h["mean"]):
+            lo, hi = h["interval"]
+            ax_kn.errorbar([0.0025 * shift], [h["mean"] / y0],
+                           yerr=[[(h["mean"] - lo) / abs(y0)], [(hi - h["mean"]) / abs(y0)]],
+                           color=c, mec="k", capsize=3, marker="*", ms=9)
     for ax in (ax_dt, ax_kn):
         ax.axhline(1.0, color="grey", lw=0.8)
         ax.set_xscale("log")
@@ -160,7 +171,8 @@ def plot_slices(ax_dt, ax_kn, points: list[dict], fits: dict, noise: dict, facts
     ax_kn.axvline(rule.FIT_MAX_TOL, color="grey", ls="-.", lw=0.8)
     ax_kn.set_xlabel("softness: overlap_tol (overlap at vmax / D; kn ~ 1/overlap_tol^2)")
     ax_kn.set_title(f"(h) at dt/tc <= {rule.FIT_MAX_DT_OVER_TC:g}: straight-line fits "
-                    f"(overlap_tol <= {rule.FIT_MAX_TOL:g}), stiff limit +- 1 s.e. at left",
+                    f"(overlap_tol <= {rule.FIT_MAX_TOL:g}), stiff limit +- 1 s.e. at left; "
+                    "stars: edmd's hard disks (95%)",
                     fontsize=8.5)
 
 
@@ -186,9 +198,10 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     fits, noise, _ = rule.references(points, facts["reference"])
     defaults = rule.choose_defaults(points, noise, rule.TOLERANCE, facts)
     fig, axes = plt.subplots(3, 3, figsize=(17, 14.5), layout="constrained")
+    hard = rule.hard_reference(points, fits)
     for ax, scene, letter in zip(axes.ravel()[:6], rule.OBSERVABLES, "abcdef"):
-        plot_scene(ax, scene, points, noise, defaults, rule.TOLERANCE, letter, facts)
-    plot_slices(axes[2, 0], axes[2, 1], points, fits, noise, facts)
+        plot_scene(ax, scene, points, noise, defaults, rule.TOLERANCE, letter, facts, hard)
+    plot_slices(axes[2, 0], axes[2, 1], points, fits, noise, facts, hard)
     axes[2, 2].axis("off")
     grid = facts["grid"]
     skipped_text = "; ".join(
@@ -222,6 +235,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                                    "engine_version": p.get("engine_version")}
                                   for p in points if p["ok"]]),
         "fits": fits, "noise": noise, "defaults": defaults, "points": points,
+        "hard": hard,
         "refused": refused,
         "deck_choices": rule.deck_choices(defaults, facts["decks"]),
     })

@@ -161,12 +161,43 @@ def plot_energy(ax_en, points, guards, reference, noise, tolerance, restitution,
                     f"collision (black); -- {100 * tolerance:g}%", fontsize=8.5)
 
 
-def plot(stem, points, guards, reference, noise, tolerance, meta, restitution, facts):
-    fig, (ax, ax_ov, ax_en) = plt.subplots(1, 3, figsize=(18, 6.4), layout="constrained",
-                                           gridspec_kw={"width_ratios": [1.5, 1, 1]})
+def plot_collapse(ax, collapse: list[dict], facts: dict) -> None:
+    """Where the event-driven hard disks fail: the cooling gas over (e, eta),
+    without the TC model (left of each cell) and with its default t_c
+    (right): finished (o), inelastic collapse (x, at t), event budget spent
+    (triangle)."""
+    style = {"finished": ("o", "C2"), "collapse": ("x", "C3"), "budget": ("^", "C1"),
+             "failed": ("s", "k")}
+    t_c0 = facts["collapse"]["t_c_default"]
+    seen = set()
+    for p in collapse:
+        marker, colour = style[p["outcome"]]
+        dx = -0.008 if p["t_c"] == 0 else 0.008
+        label = f"{p['outcome']}, t_c = {p['t_c']:g}"
+        ax.scatter(p["eta"] + dx, p["e"], marker=marker, color=colour if p["t_c"] == 0
+                   else "none", edgecolor=colour, s=60,
+                   label=None if label in seen else label)
+        seen.add(label)
+        if p["outcome"] == "collapse":
+            ax.annotate(f"{p['t_collapse']:.2g}", (p["eta"] + dx, p["e"]),
+                        textcoords="offset points", xytext=(-18, 6), fontsize=6)
+    ax.set_xlabel("area fraction eta")
+    ax.set_ylabel("restitution e (= e_t, the paper's rule)")
+    ax.set_title("(d) event-driven hard disks, cooling from kT = 1 for "
+                 f"{facts['collapse']['t_run']:g} tau:\nfilled t_c = 0 (x: collapse, at t), "
+                 f"open: the TC model at t_c = {t_c0:g}", fontsize=8.5)
+    ax.legend(fontsize=6.5, loc="lower right")
+
+
+def plot(stem, points, guards, reference, noise, tolerance, meta, restitution, facts,
+         collapse):
+    fig, (ax, ax_ov, ax_en, ax_c) = plt.subplots(
+        1, 4, figsize=(23, 6.4), layout="constrained",
+        gridspec_kw={"width_ratios": [1.5, 1, 1, 1]})
     plot_map(ax, points, guards, meta, facts)
     plot_overlaps(ax_ov, points, facts)
     plot_energy(ax_en, points, guards, reference, noise, tolerance, restitution, facts)
+    plot_collapse(ax_c, collapse, facts)
     fig.suptitle("Stability map of the soft (Hooke) disks: the settling scene, "
                  f"overlap_tol {facts['tol']:g}, vmax {guards['vmax']:.3g}", fontsize=10)
     for p in points:
@@ -174,12 +205,13 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution, f
         p.pop("energy", None)
     figio.save(fig, stem, {**meta, "guards": guards, "reference": {
         "kn_scale": reference[0], "steps_per_contact": reference[1]},
-        "energy_noise": noise, "tolerance": tolerance, "points": points})
+        "energy_noise": noise, "tolerance": tolerance, "points": points,
+        "hard_disk_collapse": {**facts["collapse"], "points": collapse}})
 
 
 def summaries(runs: dict, facts: dict) -> dict:
     """{kind: [summary]} of the runs, in their roles' order."""
-    out = {"map": [], "collision": [], "guarded": []}
+    out = {"map": [], "collision": [], "guarded": [], "collapse": []}
     for role, d in runs.items():
         s = json.loads(facts["summaries"][role].read_text())
         s["rundir"] = d
@@ -276,7 +308,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         for key in ("model", "spring", "scene", "run_record", "rundir", "kind"):
             p.pop(key, None)
     plot(stem, map_pts, guards, facts["reference"], noise, facts["tolerance"], meta,
-         restitution, facts)
+         restitution, facts, [{k: v for k, v in p.items() if k != "rundir"}
+                              for p in s["collapse"]])
     print(f"stability_map: {len(map_pts)} points, {guards['unstable_points']} unstable, "
           f"{guards['unstable_refused']} of them refused by the guards; "
           f"unstable inside the guards: {guards['unstable_inside_guards']}")

@@ -19,7 +19,9 @@ from workflow import run as runner
 from workflow import execute, schema
 
 REPO = Path(__file__).resolve().parent.parent
-ENGINES = runner.ENGINES
+# the soft engines every shared scene test runs on; the hard-disk engine
+# (edmd) has its own tests (tests/test_edmd_*.py), on the scenes it runs
+ENGINES = schema.SOFT_ENGINES
 SEEDS = (15485863, 32452843)  # primes > 10000, as LIGGGHTS needs
 # the settling deck's D: tests whose measured numbers (in their docstrings)
 # were established on its bed pin their scene to it, whatever D the

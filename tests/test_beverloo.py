@@ -183,7 +183,7 @@ def test_velocity_profile_and_scaling():
 
 
 # ---- the silo deck -------------------------------------------------------------
-SMALL = dict(N=1000, width=25, a=10, a_max=10, frames_per_t=20, overlap_every=1)
+SMALL = dict(N=1000, width=25, a=10, frames_per_t=20, overlap_every=1)
 T_RUN, T_SKIP = 0.6, 0.2
 
 
@@ -286,8 +286,7 @@ def test_skipped_feeds_keep_every_disk(run_scene):
     below the floor; they are parked in rows (before, one row of them ran
     past the box and create_atoms silently dropped the rest), and every
     check and frame still holds every disk (beverloo.load checks it)."""
-    rundir = run_scene("silo", "lammps", N=1000, width=25, a=10, a_max=10,
-                      t_run=0.3, lid_gap=4)
+    rundir = run_scene("silo", "lammps", N=1000, width=25, a=10, t_run=0.3, lid_gap=4)
     run = beverloo.load(rundir)
     table = np.loadtxt(rundir / "silo.txt", ndmin=2)
     assert int(run.result["feed_skipped"]) > 0
@@ -301,15 +300,71 @@ def test_bad_silo_input_is_refused(run_scene, raw_engine):
     """Ranges by the schema, and the geometry by the deck's own guards,
     both before any engine starts; the engine started by hand on the deck
     refuses the geometry with the same guard."""
-    for variables, message in (({"a": 12, "a_max": 10}, "a_max = 10 is out of range"),
+    for variables, message in (({"a": 1}, "a = 1 is out of range"),
                                ({"feed_gap": 0.9}, "feed_gap = 0.9 is out of range"),
-                               ({"a": 30, "width": 25, "a_max": 30}, "not narrower than the box"),
-                               ({"a": 12, "width": 25, "a_max": 12}, "less than min_width_over_a"),
+                               ({"a": 30, "width": 25}, "not narrower than the box"),
+                               ({"a": 12, "width": 25}, "less than min_width_over_a"),
                                ({"N": 50, "width": 25}, "too short for a steady flow")):
         with pytest.raises(schema.ParameterError, match=message):
             run_scene("silo", "lammps", **variables)
-    status, out = raw_engine("silo.in", "lammps", a=30, width=25, a_max=30)
+    status, out = raw_engine("silo.in", "lammps", a=30, width=25)
     assert status != 0 and "GUARD FAILED: hole width a*D" in out
+
+
+# ---- the spring of a silo: from its own height (issue 23) ----------------------
+def spring_of(run_scene, **variables):
+    """(SILO PARAMETERS, SILO BED, CONTACT SPRING, CONTACT MODEL) of a silo
+    run for a few steps."""
+    rundir = run_scene("silo", "lammps", t_run=0.001, checkpoint_every_t=0, **variables)
+    return tuple(trajectory.read_printed(rundir, tag) for tag in
+                 ("SILO PARAMETERS", "SILO BED", "CONTACT SPRING", "CONTACT MODEL"))
+
+
+def test_silo_spring_comes_from_its_height(run_scene):
+    """The contact model's vmax is the free fall from the lid to the exit
+    plane, sqrt(2 g (lid_y - exit_y)), whatever the hole: the exit speed
+    grows with the head (figures/silo_depth.json), and the former vmax,
+    1.5 sqrt(2 g a D), of the hole alone, was below the measured centre exit
+    velocity of the 225 D head for every hole up to 20 D. load_layers is
+    twice the whole bed (the spring holds the bed's weight applied at once,
+    2 N m g, within overlap_tol D): the overlaps that breached were loads
+    of 0.43-1.14 N m g on one contact at the side walls (decks/silo.in's
+    header), 20-90 times the one column's weight (load_layers = rows) of
+    the former derivation. A deeper bed gets the faster vmax and the
+    stiffer spring; two holes of one bed the same spring."""
+    shallow = spring_of(run_scene, N=600, width=25, a=6)
+    wide_hole = spring_of(run_scene, N=600, width=25, a=10)
+    deep = spring_of(run_scene, N=1200, width=25, a=6)
+    for scene, bed, spring, model in (shallow, wide_hole, deep):
+        g, m, delta = model["g"], model["m"], model["overlap_tol"] * model["D"]
+        assert scene["fall_height"] == pytest.approx(scene["lid_y"] - scene["exit_y"], rel=1e-9)
+        assert model["vmax"] == pytest.approx(np.sqrt(2 * g * scene["fall_height"]), rel=1e-9)
+        assert scene["bed_disks"] >= bed["N_disks"]
+        assert scene["load_layers"] == 2 * scene["bed_disks"]
+        assert spring["kn"] * delta >= 2 * bed["N_disks"] * m * g
+        assert spring["kn"] >= m * (model["vmax"] / delta) ** 2 * (1 - 1e-9)
+    assert wide_hole[3]["vmax"] == shallow[3]["vmax"] and wide_hole[3]["kn"] == shallow[3]["kn"]
+    assert deep[3]["vmax"] > shallow[3]["vmax"] and deep[2]["kn"] > shallow[2]["kn"]
+
+
+# a bed 103 rows deep over a hole it jams: its weight rests on a few contacts
+JAMMED = dict(N=4000, width=40, a=3, steps_per_contact=10, t_run=0.3, overlap_every=10,
+              checkpoint_every_t=0)
+
+
+@pytest.mark.slow
+def test_jammed_bed_stays_within_tolerance(run_scene):
+    """4017 disks 40 D wide (103 rows) over a 3 D hole, which they jam
+    within 0.1 T: the bed's weight rests on a few contacts by the walls.
+    With the former derivation (vmax = 1.5 sqrt(2 g a D) = 4.02 L/T,
+    load_layers = rows = 103, given as inputs) its largest overlap was 1.42
+    overlap_tol at t = 0.20-0.25 T (sampled every 10 steps): a breach, which
+    fails the run. With the spring from the silo's height the run finishes
+    and its largest overlap stays within overlap_tol (0.13 measured)."""
+    rundir = run_scene("silo", "lammps", **JAMMED)
+    peak = trajectory.read_json(rundir / "done.json")["peak_overlap"]
+    assert peak["samples"] > 1000 and not peak["breach"]
+    assert max(peak["disk_disk_over_D"], peak["disk_wall_over_D"]) < peak["overlap_tol"]
 
 
 # ---- a killed silo resumes from its checkpoint --------------------------------

@@ -27,6 +27,9 @@ from edmd import inputs
 from workflow import checkpoint, decks, schema
 from workflow import run as runner
 
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
+
 REPO = Path(__file__).resolve().parent.parent
 DECKS = REPO / "decks"
 
@@ -57,7 +60,7 @@ def test_friction_only_at_zero(tmp_path, name):
 
 def test_tapping_and_contact_dumps_are_refused(tmp_path):
     refused(cli("hopper", tmp_path, n_stirs=1), "n_stirs")
-    refused(cli("vibrate", tmp_path, contacts_window=0.1), "contacts_window")
+    refused(cli("vibrate", tmp_path, contacts_every=10), "contacts_every")
 
 
 @pytest.mark.parametrize("variables,name", [

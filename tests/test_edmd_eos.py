@@ -33,21 +33,16 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from analysis.gas import luding_Z
 from edmd.bench import periodic_gas
 from edmd.system import Box, Physics, System
+
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
 
 ETAS = (0.2, 0.35, 0.5, 0.6, 0.65)
 TOLERANCE = 0.01
 MAX_STAT_ERROR = 0.003
-
-
-def luding_g(eta: float) -> float:
-    """Pair correlation at contact, Luding 2001 (2D hard disks)."""
-    return (1 - 7 * eta / 16) / (1 - eta) ** 2 - eta ** 3 / (128 * (1 - eta) ** 4)
-
-
-def luding_Z(eta: float) -> float:
-    return 1 + 2 * eta * luding_g(eta)
 
 
 def measure_Z(eta: float, n_side: int = 30, events_per_disk: int = 2000, blocks: int = 20,

@@ -11,9 +11,8 @@ g(sigma) from the same equation of state as tests/test_edmd_eos.py
 (Luding 2001). (Per collision the normal motion loses (1 - e^2) T and the
 tangential (1 - e_t^2) T / 2, averaged over the Maxwellian flux.) t0 is fitted
 from sqrt(T0 / T) - 1 = t / t0 over 0 < t <= 2 t0 (T falls ninefold) and
-compared with the Enskog value; six seeds give the mean and its standard
-error. Measured at eta = 0.1 (t0_Enskog / t0_fit; `python -m edmd.measure
-haff` prints these and eta = 0.25):
+compared with the Enskog value (analysis.gas.haff_t0); six seeds give the
+mean and its standard error. Measured at eta = 0.1 (t0_Enskog / t0_fit):
     e 0.90 e_t 1:     0.9853 +- 0.0068     e 0.95 e_t 1:     0.9870 +- 0.0061
     e 0.90 e_t 0.90:  0.9617 +- 0.0082     e 0.95 e_t 0.95:  0.9744 +- 0.0047
 (the first-Sonine correction predicts 0.5% and 0.35% slower cooling for
@@ -34,12 +33,12 @@ at 80 t0.
 import numpy as np
 import pytest
 
+from analysis import gas
 from edmd import kernel as K
 from edmd.bench import periodic_gas
 
-
-def luding_g(eta):
-    return (1 - 7 * eta / 16) / (1 - eta) ** 2 - eta ** 3 / (128 * (1 - eta) ** 4)
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
 
 
 def cooling(eta, e, e_t, seed, n_side=30):
@@ -50,10 +49,7 @@ def cooling(eta, e, e_t, seed, n_side=30):
     t_start = s.time
     s.P[K.P_E], s.P[K.P_ET] = e, e_t
     T0 = s.kinetic_energy() / n
-    sigma = 2 * s.radius[0]
-    omega0 = 2 * sigma * n * luding_g(eta) * np.sqrt(np.pi * T0)
-    t0 = 4 / (((1 - e * e) + (1 - e_t * e_t) / 2) * omega0)
-    return s, t_start, T0, t0
+    return s, t_start, T0, gas.haff_t0(eta, 2 * s.radius[0], T0, e, e_t)
 
 
 def fitted_ratio(eta, e, e_t, seed):

@@ -13,7 +13,10 @@ import math
 import numpy as np
 import pytest
 
-from edmd.system import Box, Physics, System
+from edmd.system import Box, EngineError, Physics, System
+
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
 
 REL = 1e-12
 
@@ -215,3 +218,31 @@ def test_collision_scene_rule_holds_for_every_copy(tmp_path):
         np.testing.assert_allclose(rows[:, 6], 0.8, rtol=1e-12)
         np.testing.assert_allclose(rows[:, 7], 0.6 if kind == "pair" else 0.4, rtol=1e-12)
         np.testing.assert_allclose(rows[:, 9], 1.0, rtol=1e-10)
+
+
+@pytest.mark.parametrize("clearance", [0.0, 1e-3])
+def test_a_full_row_between_the_walls_needs_their_clearance(clearance):
+    """Ten disks of D = 0.1 side by side just above the floor of a box 1
+    wide (L/D whole, as at the paper's D = 0.02 and 0.025) with small
+    sideways velocities: with the walls exactly L apart the row has no free
+    length and its collisions come without end (edmd stops: the collapse
+    detector), or 0.05 tau takes more than 2e5 events; with wall_clearance
+    1e-3 D (decks/edmd/contact.in) it takes a few thousand and the row's
+    sideways motion cools."""
+    D, n = 0.1, 10
+    pos = np.array([[D / 2 + k * D, 0.51 * D] for k in range(n)])
+    rng = np.random.default_rng(7)
+    vel = np.column_stack([rng.normal(0.0, 0.05, n), np.zeros(n)])
+    box = Box(width=1.0, lid=1.0, floor="fixed", y_lo=0.0, y_hi=1.0,
+              side_clearance=clearance * D)
+    s = System(pos, vel, np.full(n, D / 2), np.ones(n), box,
+               Physics(e=0.95, e_t=0.95, e_t_wall=0.95, g=40.0, t_c=3e-5))
+    if clearance == 0.0:
+        try:
+            assert s.run(0.05, max_events=200_000) == "budget"
+        except EngineError as err:
+            assert "inelastic collapse" in str(err)
+        return
+    assert s.run(0.05, max_events=200_000) == "ok"
+    assert s.counters()["events"] < 20_000
+    assert np.sum(s.state(s.time)[:, 2] ** 2) < 0.5 * np.sum(vel[:, 0] ** 2)

@@ -24,6 +24,9 @@ from analysis.settling import read_columns
 from analysis.trajectory import DataError
 from conftest import edmd_cli
 
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
+
 REPO = Path(__file__).resolve().parent.parent
 DECKS = REPO / "decks"
 # D = 0.09: the box is not a whole number of D wide (with D = 0.1 a row of
@@ -118,6 +121,23 @@ def test_vibrated_bed_from_rest(bed, tmp_path, floor):
     assert params["Gamma"] == pytest.approx(A * om ** 2 / 40.0)
     assert trajectory.read_printed_text(tmp_path, "VIBRATE FLOOR") == floor
     trajectory.load_run(tmp_path)
+
+
+def test_the_window_counts_the_collisions_of_its_span(bed, tmp_path):
+    """The collisions of the last contacts_window (VIBRATE COLLISIONS) are
+    the disk-disk collisions events.txt counts between the frames at its
+    start and at the end (frames every 0.02 here, the window two of them),
+    and analysis.vibration.window_collision_rate makes them a rate."""
+    status, text = run_cli("vibrate", tmp_path, bed=bed / "bed.data", D=0.09,
+                           floor="stationary", A_D=0.5, omega=40, t_run=0.2, t_c=1e-4,
+                           kT_start=1.0, frames_per_t=50, contacts_window=0.04)
+    assert status == 0, text
+    events = read_columns(tmp_path / "events.txt", 10)
+    k0, k1 = (int(np.argmin(abs(events[:, 0] - t))) for t in (0.16, 0.2))
+    counted = trajectory.read_printed(tmp_path, "VIBRATE COLLISIONS")
+    assert counted["disk_disk"] == events[k1, 1] - events[k0, 1] > 0
+    assert vibration.window_collision_rate(tmp_path) == pytest.approx(
+        2 * counted["disk_disk"] / (64 * 0.04), rel=1e-12)
 
 
 def test_vibrated_bed_with_a_hole_loses_disks_to_the_catch_floor(bed, tmp_path):

@@ -26,6 +26,9 @@ from edmd import kernel as K
 from edmd.bench import periodic_gas
 from edmd.system import Box, EngineError, Physics, System
 
+# the event-driven engine runs in every test here (make test-fast leaves them out)
+pytestmark = pytest.mark.engine
+
 
 
 def dropped(t_c, e=0.9, h=0.3, R=0.01, g=40.0):
@@ -90,7 +93,7 @@ def test_tc_prevents_the_collapse():
 
 
 def test_command_line_names_the_collapse(tmp_path):
-    out = edmd_cli("settle", tmp_path, side=6, D=0.1, t_c=0, t_max=5)
+    out = edmd_cli("settle", tmp_path, side=6, D=0.09, t_c=0, e=0.5, t_max=5)
     assert out.returncode == 1
     lines = [ln for ln in out.stdout.splitlines() if "ERROR" in ln]
     assert len(lines) == 1 and lines[0].startswith("ERROR: inelastic collapse at t = ")

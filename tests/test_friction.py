@@ -41,6 +41,27 @@ def test_rolling_disk_keeps_rolling(run_scene, engine):
 
 @pytest.mark.parametrize("engine", ENGINES)
 def test_frictionless_floor_lets_it_slide(run_scene, engine):
-    rundir = run_scene("slide", engine, kind="slide", v0=V0, mu_wall=0.0, g=G)
+    """e_t = e_t_wall = 1: nothing acts along the floor."""
+    rundir = run_scene("slide", engine, kind="slide", v0=V0, mu_wall=0.0, e_t=1, e_t_wall=1,
+                       g=G)
     t, v, w, y = settling.read_columns(rundir / "slide.txt", 4).T
     assert np.allclose(v, V0, rtol=1e-6) and np.allclose(w, 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_the_papers_rule_damps_an_enduring_contact(run_scene, engine):
+    """The soft form of the paper's rule is a tangential dashpot: over one
+    collision of duration tc it leaves e_t of the tangential velocity, and
+    in a contact that lasts (a disk resting on the floor while it slides)
+    it keeps acting, v = v0 exp(-t ln(1/e_t_wall) / tc_dw), with no spin. A
+    hard disk sliding on a floor makes no collision and keeps its speed:
+    this viscous drag of lasting contacts is the soft model's own (docs/
+    contact.md)."""
+    rundir = run_scene("slide", engine, kind="slide", v0=V0, mu_wall=0.0, g=G)
+    t, v, w, y = settling.read_columns(rundir / "slide.txt", 4).T
+    model = trajectory.read_printed(rundir, "CONTACT MODEL")
+    rate = np.log(1.0 / model["e_t_wall"]) / model["tc_dw"]
+    late = (v > 0.01 * V0) & (t > t[0])
+    fitted = -np.polyfit(t[late], np.log(v[late]), 1)[0]
+    assert fitted == pytest.approx(rate, rel=0.02)
+    assert np.allclose(w, 0.0, atol=1e-9)

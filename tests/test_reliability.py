@@ -40,14 +40,16 @@ def test_a_stem_with_dots_keeps_its_name(tmp_path):
 def test_a_variant_with_a_decimal_is_built_end_to_end(tmp_path):
     """make fig6 D=0.02 HOLES="8 15" (the README's example) on a small bed:
     Snakemake finds the figure under its full name, and its JSON holds the
-    holes and the D asked for."""
-    settings = 'D=0.02 HOLES=8\\ 15 SIDE=12'
+    holes and the D asked for. 400 disks: with the paper's rule the disks
+    of a bed only a few rows deep stop on the floor beside the 8 D hole
+    (144 disks let 45 out, too few to find the stages of a discharge)."""
+    settings = 'D=0.02 HOLES=8\\ 15 SIDE=20'
     cmd = [sys.executable, "-m", "workflow.build", "fig6", "--set", settings,
            "--runs", str(tmp_path / "runs"), "--figures", str(tmp_path / "figures"),
            "--cores", "2"]
     done = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    stem = tmp_path / "figures" / "fig6" / "D~0.02_holes~8+15_side~12"
+    stem = tmp_path / "figures" / "fig6" / "D~0.02_holes~8+15_side~20"
     data = json.loads(Path(f"{stem}.json").read_text())
     assert [h["a_over_D"] for h in data["holes"]] == [8, 15]
     assert data["parameters"]["D"] == 0.02
@@ -91,6 +93,18 @@ def test_np_names_its_own_figure():
     the paper's figure in its place."""
     fig = figures.figure("settle")
     assert figures.variant_name(fig, {"np": "2"}) == "np~2"
+
+
+def test_an_input_of_one_engine_is_judged_on_that_engine():
+    """The README's `make fig6 ENGINE=edmd t_c=1e-4`: t_c is an input of the
+    hard-disk engine only, so it names the figure on that engine (it was
+    refused as no input of LAMMPS's hopper); on LAMMPS it is refused."""
+    fig = figures.figure("fig6")
+    assert figures.variant_name(fig, {"engine": "edmd", "t_c": "1e-4"}) \
+        == "engine~edmd_t_c~0.0001"
+    with pytest.raises(figures.SettingError,
+                       match="t_c is not an input of scene hopper on lammps"):
+        figures.variant_name(fig, {"t_c": "1e-4"})
 
 
 # ---- 6: every file a run or a figure reads ------------------------------------

@@ -117,12 +117,13 @@ def test_notebook_runs(settled_bed):
 
 def test_polydisperse_disks_do_not_crystallize(settled_bed):
     """Diameters spread uniformly over D (1 -+ 0.15) (decks/common/disks.in,
-    LAMMPS) frustrate the triangular packing: on the small bed (144 disks)
+    LAMMPS) frustrate the triangular packing: on the small bed (121 disks,
+    cells wide enough for the largest disk)
     the crystalline fraction is less than half the monodisperse bed's
     (measured on 900 disks at the contact model's stiffer default: 26%
     against 88%, with 1 ordered layer
     against 28), and the diameters span the stated range."""
-    small = {"side": 12, "L": 0.4}
+    small = {"side": 11, "L": 0.4}
     mono = summarize(settled_bed("lammps", **small))
     poly_dir = settled_bed("lammps", dispersity=0.15, dispersity_seed=7, **small)
     poly = summarize(poly_dir)
@@ -157,3 +158,22 @@ def test_a_disk_has_the_mass_of_its_area(settled_bed, shared_scene, engine):
         assert spread["m_light"] == pytest.approx(0.85 ** 2)
         assert spread["m_heavy"] == pytest.approx(1.15 ** 2)
         assert spread["e_light_pair"] > 0.95 > spread["e_heavy_wall"]
+
+
+def test_polydisperse_overlap_monitor_bounds_the_overlap(settled_bed):
+    """LAMMPS has no radii per pair in a reduction, so with dispersity > 0 the
+    monitor reads the largest normal contact force over kn
+    (decks/lammps/overlap_pairs.in), which bounds the overlap from above by
+    the dashpot's share: on disks of one diameter (dispersity 1e-9, the
+    force path) its peak is within 10% above the exact one (D minus the
+    least centre distance; 4% measured), where D minus a distance would
+    read two small disks near each other as 0.15 D deep; and the
+    polydisperse bed's own peak stays within tolerance."""
+    small = {"side": 10}
+    exact = trajectory.read_json(settled_bed("lammps", **small) / "done.json")["peak_overlap"]
+    force = trajectory.read_json(settled_bed("lammps", dispersity=1e-9, **small)
+                                 / "done.json")["peak_overlap"]
+    assert 1.0 <= force["disk_disk_over_D"] / exact["disk_disk_over_D"] < 1.1
+    poly = trajectory.read_json(settled_bed("lammps", dispersity=0.15, dispersity_seed=7,
+                                            **small) / "done.json")["peak_overlap"]
+    assert not poly["breach"] and poly["disk_disk_over_D"] < poly["overlap_tol"]

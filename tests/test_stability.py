@@ -17,6 +17,7 @@ import pytest
 from analysis import contact, settling, sweep, trajectory
 from conftest import ENGINES, make_run
 from workflow import decks, schema
+from workflow import run as runner
 
 T_MAP = 0.3    # the map's settling runs
 T_INSIDE = 0.2
@@ -118,8 +119,15 @@ def test_soft_spring_switch(run_scene, tmp_path, engine, guard):
         run_scene("collision", engine, **variables)
     assert "refuses these inputs" in str(err.value) and message in str(err.value)
     assert not any((tmp_path / "runs" / "collision").glob("*/traj.dump"))
+    # a spring allowed too soft still meets the overlap monitor: the run
+    # fails on the breach unless it is recorded (a second, explicit switch)
+    if guard == "impact":
+        with pytest.raises(runner.RunError, match="overlap breach"):
+            run_scene("collision", engine, allow_soft_spring=1, **variables)
+        variables = {**variables, "allow_overlap_breach": 1}
     rundir = run_scene("collision", engine, allow_soft_spring=1, **variables)
-    assert (rundir / "done.json").exists()
+    peak = trajectory.read_json(rundir / "done.json")["peak_overlap"]
+    assert peak["breach"] == (guard == "impact") and peak["breach_allowed"] == (guard == "impact")
     assert contact.read_contact_model(rundir)["kn"] == pytest.approx(variables["kn"])
 
 

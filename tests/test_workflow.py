@@ -52,6 +52,16 @@ def test_names_round_trip_for_every_scene(scene_name):
         assert schema.parse_name(run.name)[name] == dict(run.given)[name]
 
 
+@pytest.mark.parametrize("scene_name", list(schema.SCENES))
+def test_every_engine_of_a_scene_reads_its_inputs(scene_name):
+    """A scene's deck declares every input it may take on each engine it
+    runs on with its annotation (the engines' include files differ, edmd
+    has none), so that a run at the defaults can be made on each."""
+    for engine in schema.scene(scene_name).engines:
+        run = schema.Run.make(scene_name, {} if engine == "lammps" else {"engine": engine})
+        assert run.engine == engine and run.values
+
+
 def other_values(spec):
     """Valid values other than the default, nearest first."""
     if spec.kind == "path":

@@ -466,13 +466,17 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     """'' for the default figure, else the canonical KEY~VALUE_... name of
     the settings that change it (settings that leave every run as it is are
     left out). NP is one of them: runs on other ranks are other runs."""
-    default_runs = runs(fig, {})
+    # a setting is judged on the engine the settings choose: an input of
+    # one engine only (edmd's t_c) is no input of the default engine
+    engine = {k: v for k, v in settings.items() if k == "engine"}
+    reference = {"engine": runs(fig, {}), "": runs(fig, engine)}
     kept = {}
     for name, text in sorted(settings.items()):
-        alone = runs(fig, {name: text})
-        if alone != default_runs or (name in fig.settings and
-                                     resolve_settings(fig, {name: text})[name]
-                                     != fig.settings[name]):
+        context = {} if name == "engine" else engine
+        alone = runs(fig, {**context, name: text})
+        own = name in fig.settings and resolve_settings(fig, {name: text})[name] \
+            != fig.settings[name]
+        if alone != reference["engine" if name == "engine" else ""] or own:
             kept[name] = text
     if not kept:
         return ""

@@ -239,6 +239,7 @@ SCENES = {s.name: s for s in (
     Scene("hopper", "hopper.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),
     Scene("vibrate", "vibrate.in", upstream="settle", inherit=_BED_SHARES, output="bed.data"),
     Scene("collision", "collision.in"),
+    Scene("gas", "gas.in", engines=ENGINES),
     Scene("silo", "silo.in", engines=SOFT_ENGINES),
     Scene("fluid", "fluid_hopper.in", engines=("lammps",)),
     # the chute benchmark from a flowing state, and the run that makes it

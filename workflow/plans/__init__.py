@@ -8,4 +8,4 @@ that reading it (the Snakefile does, for every build) starts no plotting.
 """
 FIGURES = ("contact", "settle", "fig1", "fig3", "fig4", "fig5", "fig6", "fig7",
            "onset", "clogging", "repose", "speed_accuracy", "stability_map", "beverloo",
-           "silo_depth", "paper_table", "bench")
+           "silo_depth", "paper_table", "hard_vs_soft", "bench")

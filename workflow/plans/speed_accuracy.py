@@ -12,6 +12,10 @@ lattice seeds (settle), two velocity jitters (hopper), the beds of the two
 seeds (vibrate). LAMMPS, but the collision on both engines (pinned). Points
 past the time-step guard record their failure when they blow up.
 
+The hard-disk reference: each case edmd can run (HARD_CASES) once more on
+the event-driven engine (the same inputs without the soft knobs, with the
+same noise members): the value the soft disks stand in for, and its cost.
+
 Every run is measured by its own job (SUMMARY: analysis.speed_accuracy.
 measure, with the facts below), so that Snakemake spreads the measuring
 over the cores and redoes it when the analysis changes.
@@ -46,6 +50,9 @@ SILO_GRID = tuple((t, s) for t in (0.01, 0.0316, 0.1) for s in (20, 10, 5))
 CASES = {"collision": "collision", "settle": "settle", "hopper": "hopper",
          "vibrate": "vibrate", "vibrate_fast": "vibrate", "silo": "silo"}
 SCENES = tuple(dict.fromkeys(CASES.values()))
+# the cases with a hard-disk reference (edmd has no silo, and measures no
+# soft contact)
+HARD_CASES = ("settle", "hopper", "vibrate", "vibrate_fast")
 
 
 def contact_default(name: str) -> float:
@@ -112,8 +119,28 @@ def _point(case: str, params: dict, tol: float, spc: float, member: str = "sweep
     return Plan(CASES[case], {**params, **knobs(tol, spc)}, pin, role)
 
 
+def _hard(case: str, params: dict, member: str) -> Plan:
+    """A case on edmd (no soft knobs; a fast floor's failure is no longer a
+    soft spring's: not recorded)."""
+    params = {k: v for k, v in params.items() if k != "record_failure"}
+    return Plan(CASES[case], {**params, "engine": schema.HARD_ENGINE}, frozenset({"engine"}),
+                f"{case}/{schema.HARD_ENGINE}/{member}/0/0")
+
+
+def hard_plans() -> list[Plan]:
+    out = [_hard("settle", SETTLE, "hard")]
+    out += [_hard("settle", {**SETTLE, "seed": s}, f"seed {s}") for s in SEEDS[1:]]
+    out += [_hard("hopper", HOPPER, "hard")]
+    out += [_hard("hopper", {**HOPPER, "jitter": JITTER, "jitter_seed": js}, f"jitter seed {js}")
+            for js in JITTER_SEEDS]
+    for case, params in (("vibrate", vibrate_settings()), ("vibrate_fast", VIBRATE_FAST)):
+        out += [_hard(case, params, "hard")]
+        out += [_hard(case, {**params, "bed.seed": s}, f"bed seed {s}") for s in SEEDS[1:]]
+    return out
+
+
 def plan(settings: dict) -> list[Plan]:
-    out = []
+    out = hard_plans()
     for engine in schema.SOFT_ENGINES:
         out += [_point("collision", {**COLLISION, "engine": engine}, t, s, engine=engine)
                 for t, s in grid("collision", engine)]
@@ -149,6 +176,7 @@ def facts(settings: dict) -> dict:
     """What the figure and its measurements need to know of the plan and
     the decks (they import neither)."""
     return {"reference": REFERENCE, "max_dt_over_tc": MAX_DT_OVER_TC,
+            "hard_engine": schema.HARD_ENGINE, "hard_cases": HARD_CASES,
             "scene_defaults": {c: scene_default(s) for c, s in CASES.items()},
             "decks": {c: schema.scene(s).deck for c, s in CASES.items()},
             "grid": {"overlap_tol": TOLS, "stiff_overlap_tol": STIFF_TOL,

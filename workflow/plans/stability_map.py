@@ -10,7 +10,13 @@ decades in half-decade steps) and dt/tc = 1/steps_per_contact in STEPS
 times the default are skipped. The reference is the stiffest, finest
 setting, over three lattice seeds; one collision (16 phases) per dt/tc; and
 every point outside the guards again with the guards on (each must be
-refused before its first step: its done.json records the refusal)."""
+refused before its first step: its done.json records the refusal).
+
+Where the hard disks fail: event-driven disks (edmd) of the paper's rule in
+the cooling gas (decks/gas.in, kT = 1 at the start, T_COLLAPSE long) over
+restitutions COLLAPSE_E and area fractions COLLAPSE_ETA, with the plain
+inelastic model (t_c = 0: inelastic collapse ends the run, recorded) and
+with the TC model's default t_c, each within COLLAPSE_EVENTS events."""
 import math
 
 from workflow import schema
@@ -26,6 +32,13 @@ T_ENERGY = 0.04
 TOLERANCE = 0.01
 TOL = float(schema.specs("settle")["overlap_tol"].default)
 DEFAULT_SPC = float(schema.specs("collision")["steps_per_contact"].default)
+
+
+COLLAPSE_E = (0.3, 0.5, 0.7, 0.8, 0.9, 0.95)
+COLLAPSE_ETA = (0.05, 0.2, 0.4, 0.6)
+T_COLLAPSE = 2.0
+COLLAPSE_EVENTS = 20_000_000
+T_C_DEFAULT = float(schema.specs("gas")["t_c"].default)
 
 
 def scale(k: int) -> float:
@@ -68,7 +81,16 @@ def plan(settings: dict) -> list[Plan]:
                  f"collision/{s:g}") for s in STEPS]
     out += [Plan("settle", point(k, s, SEEDS[0], guards_off=False), pin, f"guarded/{k:g}/{s:g}")
             for k, s in grid() if outside_guards(k, s)]
-    return out
+    return out + collapse_plans()
+
+
+def collapse_plans() -> list[Plan]:
+    """The cooling hard-disk gas over (e, eta), with and without the TC model."""
+    return [Plan("gas", {"engine": schema.HARD_ENGINE, "e": e, "eta": eta, "t_c": t_c,
+                         "t_run": T_COLLAPSE, "max_events": COLLAPSE_EVENTS,
+                         "record_failure": 1}, frozenset({"engine", "t_c"}),
+                 f"collapse/{t_c:g}/{e:g}/{eta:g}")
+            for t_c in (0.0, T_C_DEFAULT) for e in COLLAPSE_E for eta in COLLAPSE_ETA]
 
 
 def facts(settings: dict) -> dict:
@@ -76,6 +98,8 @@ def facts(settings: dict) -> dict:
             "t_energy": T_ENERGY, "tolerance": TOLERANCE,
             "reference": reference_setting(), "default": (1.0, DEFAULT_SPC),
             "max_relative_cost": MAX_RELATIVE_COST,
+            "collapse": {"e": COLLAPSE_E, "eta": COLLAPSE_ETA, "t_run": T_COLLAPSE,
+                         "max_events": COLLAPSE_EVENTS, "t_c_default": T_C_DEFAULT},
             "skipped": [(scale(k), s) for k in KN_HALF_DECADES for s in STEPS
                         if (scale(k), s) not in grid()]}
 

@@ -1,0 +1,113 @@
+"""Soft disks against hard ones on the same scenes (figure hard_vs_soft).
+
+The paper's numbers of each run (analysis.fidelity.run_numbers: the
+settled bed's layers, bottom density and top; fig 6's steady exit
+velocities; fig 7's expansions, collision rates and temperatures) gathered
+per engine over its seeds, and each soft engine's difference from the
+event-driven hard disks (edmd) with its 95% Welch interval; fig 4's
+jamming counts per engine with Wilson intervals and Newcombe's interval of
+the difference. Values keep their runs' units (L, tau, kT, D).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import clogging, fidelity, hopper, results, stability, trajectory
+
+Z95 = 1.96
+
+
+def numbers_over_seeds(rundirs: list[Path]) -> dict[str, list[float]]:
+    """{number: [its value in each run]} (fidelity.run_numbers), in the
+    order of the runs."""
+    out: dict[str, list[float]] = {}
+    for d in rundirs:
+        _, found = fidelity.run_numbers(Path(d))
+        for key, (value, _) in found.items():
+            out.setdefault(key, []).append(float(value))
+    return out
+
+
+# numbers that are draws of an input, not outcomes of the model: a vibrated
+# bed's starting temperature is its engine's own draw of N Maxwellian
+# velocities from kT_start_seed (one seed for every bed seed), so the two
+# engines differ by their random streams (about 1/sqrt(N) in kT), with no
+# spread over the bed seeds for a Welch interval to see
+INPUT_DRAWS = ("T_initial_",)
+
+
+def compare(soft: dict[str, list[float]], hard: dict[str, list[float]]) -> dict:
+    """Per number both engines have (but INPUT_DRAWS): each side's
+    mean_interval and the soft - hard difference
+    (results.unpaired_difference: relative to the hard value, resolved when
+    its 95% interval excludes 0)."""
+    out = {}
+    for key in sorted(set(soft) & set(hard)):
+        if key.startswith(INPUT_DRAWS):
+            continue
+        out[key] = {"soft": results.mean_interval(soft[key]),
+                    "hard": results.mean_interval(hard[key]),
+                    "soft_minus_hard": results.unpaired_difference(hard[key], soft[key])}
+    return out
+
+
+def jam_counts(rundirs: list[Path]) -> dict:
+    """{hole: k jammed of n, the probability and its 95% Wilson interval}
+    of hopper runs (fig 4's: ended jammed or once n_stop disks were out)."""
+    by_hole: dict[float, list[bool]] = {}
+    for d in rundirs:
+        run = hopper.load(d)
+        by_hole.setdefault(run.a, []).append(int(run.result["ended"]) == hopper.JAMMED)
+    out = {}
+    for a, jammed in sorted(by_hole.items()):
+        k, n = int(sum(jammed)), len(jammed)
+        out[f"{a:g}"] = {"a_over_D": a, "jammed": k, "n_seeds": n, "probability": k / n,
+                         "interval_95": clogging.wilson_interval(k, n, Z95)}
+    return out
+
+
+def jam_difference(soft: dict, hard: dict) -> dict:
+    """Per hole both have: the soft - hard jamming probability with
+    Newcombe's 95% interval, resolved when it excludes 0."""
+    out = {}
+    for hole in sorted(set(soft) & set(hard), key=float):
+        s, h = soft[hole], hard[hole]
+        lo, hi = clogging.difference_interval(h["jammed"], h["n_seeds"], s["jammed"],
+                                              s["n_seeds"], Z95)
+        out[hole] = {"difference": s["probability"] - h["probability"],
+                     "interval_95": [lo, hi], "resolved": bool(lo > 0 or hi < 0)}
+    return out
+
+
+def collapse(rundir: Path) -> dict:
+    """A hard-disk run at t_c = 0 recorded with its failure: whether it
+    collapsed (edmd's "inelastic collapse at t = T" error) and when [tau]."""
+    failed = trajectory.read_json(Path(rundir) / "done.json").get("failed") or ""
+    at = stability.collapse_time(failed)
+    return {"collapsed": bool(np.isfinite(at)), "t": at, "message": failed.strip().splitlines()[-1:]}
+
+
+def tc_series(by_tc: dict[float, list[Path]], keys: tuple[str, ...]) -> dict:
+    """{number: {t_c: mean_interval over seeds}} of the hard disks at each
+    t_c of the TC model."""
+    out: dict[str, dict] = {}
+    for t_c, dirs in sorted(by_tc.items()):
+        found = numbers_over_seeds(dirs)
+        for key in keys:
+            if key in found:
+                out.setdefault(key, {})[f"{t_c:g}"] = results.mean_interval(found[key])
+    return out
+
+
+def relative_rows(comparison: dict) -> list[dict]:
+    """The comparison as rows for a forest plot: number, relative
+    difference soft/hard - 1 and its 95% interval (finite ones only)."""
+    rows = []
+    for key, c in comparison.items():
+        d = c["soft_minus_hard"]
+        if np.isfinite(d["relative"]):
+            rows.append({"number": key, "relative": d["relative"],
+                         "interval": d["relative_interval"], "resolved": d["resolved"]})
+    return rows

@@ -1,0 +1,72 @@
+"""analysis.hard_vs_soft: soft against hard disks, each difference with its
+interval. Pure functions on numbers and on done.json records."""
+import json
+
+import numpy as np
+import pytest
+
+from analysis import hard_vs_soft
+
+
+def test_compare_resolves_a_shift_many_times_the_spread_and_not_noise():
+    """Three seeds a side: a 10% shift with 1% scatter is resolved, with the
+    relative interval around it; two draws of one distribution are not."""
+    rng = np.random.default_rng(5)
+    hard = {"v_exit_10": list(3.6 + 0.036 * rng.standard_normal(3)),
+            "rate_22": list(600 + 60 * rng.standard_normal(3))}
+    soft = {"v_exit_10": list(3.96 + 0.036 * rng.standard_normal(3)),
+            "rate_22": list(600 + 60 * rng.standard_normal(3))}
+    out = hard_vs_soft.compare(soft, hard)
+    shift = out["v_exit_10"]["soft_minus_hard"]
+    assert shift["resolved"] and shift["relative"] == pytest.approx(0.10, abs=0.03)
+    lo, hi = shift["relative_interval"]
+    assert lo < shift["relative"] < hi
+    assert not out["rate_22"]["soft_minus_hard"]["resolved"]
+
+
+def test_compare_leaves_out_the_drawn_inputs_and_unshared_numbers():
+    """A vibrated bed's starting temperature is each engine's own draw of
+    its velocities (the same seed in every run: no spread), so it is not
+    compared; a number only one engine has is not either."""
+    soft = {"T_initial_22": [1.345] * 3, "ordered_layers": [23.0] * 3, "only_soft": [1.0] * 3}
+    hard = {"T_initial_22": [1.443] * 3, "ordered_layers": [23.0] * 3}
+    out = hard_vs_soft.compare(soft, hard)
+    assert set(out) == {"ordered_layers"}
+    assert out["ordered_layers"]["soft_minus_hard"]["difference"] == 0.0
+
+
+def test_jam_difference_uses_newcombe_intervals():
+    """0 of 10 against 10 of 10 is resolved; 0 of 10 against 1 of 10 is not
+    (Newcombe's 95% interval holds 0)."""
+    def count(k, n):
+        return {"jammed": k, "n_seeds": n, "probability": k / n}
+    out = hard_vs_soft.jam_difference({"3": count(10, 10), "5": count(1, 10)},
+                                      {"3": count(0, 10), "5": count(0, 10)})
+    assert out["3"]["resolved"] and out["3"]["difference"] == 1.0
+    lo, hi = out["5"]["interval_95"]
+    assert not out["5"]["resolved"] and lo < 0 < hi < 0.5
+
+
+def test_collapse_reads_the_time_from_the_recorded_failure(tmp_path):
+    """A t_c = 0 run recorded with its failure: collapsed at edmd's t; a
+    run that failed otherwise did not collapse (t is nan)."""
+    message = ("edmd failed (exit status 1):\n  ERROR: inelastic collapse at t = 0.0130815: "
+               "disk 30 (with the floor) had 1000 consecutive collisions")
+    (tmp_path / "done.json").write_text(json.dumps({"failed": message}))
+    out = hard_vs_soft.collapse(tmp_path)
+    assert out["collapsed"] and out["t"] == pytest.approx(0.0130815)
+    (tmp_path / "done.json").write_text(json.dumps({"failed": "ERROR: Lost atoms"}))
+    out = hard_vs_soft.collapse(tmp_path)
+    assert not out["collapsed"] and np.isnan(out["t"])
+
+
+def test_relative_rows_keep_only_finite_differences():
+    """A forest plot's rows: finite relative differences only (a number whose
+    hard value is 0 has none)."""
+    comparison = {"a": {"soft_minus_hard": {"relative": 0.1, "relative_interval": [0.0, 0.2],
+                                            "resolved": False}},
+                  "b": {"soft_minus_hard": {"relative": float("nan"),
+                                            "relative_interval": [float("nan")] * 2,
+                                            "resolved": False}}}
+    rows = hard_vs_soft.relative_rows(comparison)
+    assert [r["number"] for r in rows] == ["a"]

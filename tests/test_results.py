@@ -1,0 +1,55 @@
+"""analysis.results: the intervals every compared number carries.
+
+The 95% intervals are checked by coverage over many synthetic samples whose
+truth is known (a nominal 95% interval must cover the truth in 93-97% of
+2000 draws), and the resolved flag against a difference that is there and
+one that is not."""
+import numpy as np
+import pytest
+
+from analysis import clogging, results, stability
+
+DRAWS = 2000
+
+
+@pytest.mark.parametrize("n_a,n_b,sigma_b", [(3, 3, 1.0), (3, 10, 3.0), (5, 5, 0.2)])
+def test_welch_interval_covers_the_difference(n_a, n_b, sigma_b):
+    """Unequal sizes and spreads (Welch, not the pooled t): 95% coverage."""
+    rng = np.random.default_rng(11)
+    hits = 0
+    for _ in range(DRAWS):
+        a = rng.normal(10.0, 1.0, n_a)
+        b = rng.normal(10.5, sigma_b, n_b)
+        lo, hi = results.unpaired_difference(a, b)["interval"]
+        hits += lo <= 0.5 <= hi
+    assert 0.93 <= hits / DRAWS <= 0.97
+
+
+def test_welch_resolves_a_real_difference_and_not_a_null_one():
+    rng = np.random.default_rng(3)
+    big = results.unpaired_difference(rng.normal(1.0, 0.01, 5), rng.normal(1.1, 0.01, 5))
+    assert big["resolved"] and big["relative"] == pytest.approx(0.1, abs=0.02)
+    null = [results.unpaired_difference(rng.normal(0, 1, 4), rng.normal(0, 1, 4))["resolved"]
+            for _ in range(DRAWS)]
+    assert 0.03 <= np.mean(null) <= 0.07
+    assert not results.unpaired_difference([1.0], [2.0, 3.0])["resolved"]
+
+
+@pytest.mark.parametrize("p1,p2,n", [(0.1, 0.3, 20), (0.5, 0.5, 10), (0.0, 0.2, 30)])
+def test_newcombe_interval_covers_the_difference(p1, p2, n):
+    """Newcombe's interval of p2 - p1 at z = 1.96: at least nominal 95%
+    coverage for small n (it is conservative there), within 93-99.5%."""
+    rng = np.random.default_rng(5)
+    hits = 0
+    for _ in range(DRAWS):
+        k1, k2 = rng.binomial(n, p1), rng.binomial(n, p2)
+        lo, hi = clogging.difference_interval(k1, n, k2, n, 1.96)
+        hits += lo <= p2 - p1 <= hi
+    assert 0.93 <= hits / DRAWS <= 0.995
+
+
+def test_a_collapse_is_read_from_its_failure():
+    msg = ("edmd failed (exit status 1):\n  ERROR: inelastic collapse at t = 0.153009392028: "
+           "disk 88 (with disk 84) had 1000 consecutive collisions")
+    assert stability.collapse_time(msg) == pytest.approx(0.153009392028)
+    assert np.isnan(stability.collapse_time("ERROR: event limit: max_events = 10"))
