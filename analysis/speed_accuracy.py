@@ -112,7 +112,8 @@ def measure_hopper(d: Path, model: dict, facts: dict) -> dict:
 
 def measure_vibrate(d: Path, model: dict, facts: dict) -> dict:
     """The rise of the bed's centre of mass above the floor, over the last
-    facts' averaged_over_periods floor periods, relative to t = 0. Not the free-surface
+    facts' averaged_over_periods floor periods (or the run's second half
+    where they hold fewer than two frames), relative to t = 0. Not the free-surface
     expansion: at Gamma = 3 the bed is thrown up as a slug and is, at some
     phases, nowhere half close-packed, so it has no free surface
     (analysis.vibration.bed_height gives nan there)."""
@@ -121,7 +122,13 @@ def measure_vibrate(d: Path, model: dict, facts: dict) -> dict:
     record = vibration.read_record(d / "vibrate.txt")
     t = (traj.steps - traj.steps[0]) * model["dt"]
     t_from = scene["t_run"] - facts["scenes"]["vibrate"]["averaged_over_periods"] * scene["period"]
-    frames = np.concatenate([[0], np.flatnonzero(t >= t_from)])
+    late = np.flatnonzero(t >= t_from)
+    if late.size < 2:
+        # a fast floor (omega = 3000: periods far shorter than the frames'
+        # spacing) has no two frames in those periods: its second half,
+        # many periods, instead
+        late = np.flatnonzero(t >= 0.5 * scene["t_run"])
+    frames = np.concatenate([[0], late])
     y_w = np.interp(t, record["t"], record["floor_y"])
     com = traj.pos[frames, :, 1].mean(axis=1) - y_w[frames]
     overlap = settling.read_columns(d / "overlap.txt", 3)

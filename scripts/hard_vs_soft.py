@@ -12,7 +12,8 @@ the TC model, and `tc/edmd/0/hole/3` the plain inelastic model (t_c = 0);
 Panels: (a) the equation of state Z(eta), Luding's and ours; (b) the soft
 pressure deficit against overlap_tol; (c) the paper's numbers, soft /
 hard - 1 with its 95% interval, per soft engine; (d) fig 4's jamming
-probability per engine (95% Wilson); (e) the hard disks against t_c.
+probability per engine (95% Wilson); (e) the hard disks against t_c; (f)
+the wall seconds of a run per scene and engine.
 """
 from __future__ import annotations
 

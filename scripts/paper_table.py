@@ -44,8 +44,8 @@ def draw_groups(axes, tables: dict, groups: dict, diameters: list[float]) -> Non
         ax.set_xticks(diameters)
         ax.set_ylabel("ours / the paper's")
         best = {m: g[scene]["best_D"] for m, g in groups.items() if scene in g}
-        ax.set_title(f"{scene}: fits best at " + ", ".join(f"D = {b:g} ({m})"
-                                                           for m, b in best.items()),
+        ax.set_title(f"{scene}, fits best at\n" + ", ".join(f"D = {b:g} ({m})"
+                                                            for m, b in best.items()),
                      fontsize=9)
         ax.legend(fontsize=7, loc="best")
     for ax in axes[2:]:
@@ -85,8 +85,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         groups[model] = fidelity.group_fits(tables[model], diameters)
         extras[model] = {k: {f"{D:g}": v for D, v in ours[k].items()} for k in ours
                          if k not in paper.NUMBERS}
-    fig = plt.figure(figsize=(18, 9), layout="constrained")
-    left, right = fig.subfigures(1, 2, width_ratios=[1, 1.3])
+    fig = plt.figure(figsize=(20, 9), layout="constrained")
+    left, right = fig.subfigures(1, 2, width_ratios=[1.2, 1.3])
     draw_groups(left.subplots(2, 2, sharex=True).ravel(), tables, groups, diameters)
     left.suptitle("Every number the paper reports, rebuilt at each D of its range\n"
                   "(nothing else changed; bars: the error of our value; solid: the "

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import textwrap
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -28,11 +29,13 @@ LABELS = {
     "rest_time": "time to rest (not asked)", "v_exit": "mean exit velocity",
     "rate": "discharge rate",
     "com_expansion": "centre-of-mass rise",
+    "com_late": "centre-of-mass rise, second half", "T_late": "granular temperature, late",
+    "W": "silo flow rate", "v0": "outlet centre velocity",
 }
 COLOURS = {"e_mean": "C0", "e_worst": "C1", "peak_overlap": "C2",
            "bottom_density": "C0", "ordered_layers": "C1", "top_height": "C2",
            "rest_time": "C7", "v_exit": "C0", "rate": "C1",
-           "com_expansion": "C1"}
+           "com_expansion": "C1", "com_late": "C1", "T_late": "C3", "W": "C0", "v0": "C1"}
 ERROR_FLOOR = 1e-6  # errors of exactly 0 are drawn here
 
 
@@ -110,13 +113,14 @@ def plot_scene(ax, scene: str, points: list[dict], noise: dict, defaults: dict,
     ax.set_xscale("log")
     ax.set_yscale("log")
     shown = [max(p["errors"][o], ERROR_FLOOR) for p in points if p["scene"] == scene
-             and p["ok"] for o in rule.OBSERVABLES[scene] if np.isfinite(p["errors"][o])]
+             and p["ok"] and not p.get("hard") for o in rule.OBSERVABLES[scene]
+             if np.isfinite(p["errors"][o])]
     low = 10 ** np.floor(np.log10(min(shown))) if shown else ERROR_FLOOR
     ax.set_ylim(low / 2, top * 1.5)
     ax.set_xlabel("cost: loop seconds per unit simulated time, 1 rank on a core of its own")
     ax.set_ylabel("relative error")
-    ax.set_title(f"({letter}) {scene}\n{scene_title(scene, defaults.get(scene, {}), tolerance)}",
-                 fontsize=8.5)
+    title = textwrap.fill(scene_title(scene, defaults.get(scene, {}), tolerance), 70)
+    ax.set_title(f"({letter}) {scene}\n{title}", fontsize=8)
     ax.legend(fontsize=6, loc="lower left")
 
 
@@ -216,8 +220,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                  f"{fmt(grid['stiff_overlap_tol'])} at tc/{fmt(facts['reference'][1])} for "
                  f"settle, hopper) x steps_per_contact "
                  f"{', '.join(map(fmt, grid['steps_per_contact']))}\n"
-                 f"skipped (costing > {grid['max_relative_cost']:g}x the default): "
-                 f"{skipped_text}", fontsize=9.5)
+                 + textwrap.fill(f"skipped (costing > {grid['max_relative_cost']:g}x the "
+                                 f"default): {skipped_text}", 200), fontsize=9.5)
     figio.save(fig, stem, {
         "description": "speed-accuracy sweep of decks/common/contact_model.in "
                        "(overlap_tol -> kn, steps_per_contact -> dt/tc)",

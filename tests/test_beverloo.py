@@ -183,7 +183,10 @@ def test_velocity_profile_and_scaling():
 
 
 # ---- the silo deck -------------------------------------------------------------
-SMALL = dict(N=1000, width=25, a=10, frames_per_t=20, overlap_every=1)
+# the overlaps every 4 steps, 5 samples of each 20-step contact: each
+# contact's peak read within 5% (cos 18 deg), at a third of the cost of
+# sampling every step
+SMALL = dict(N=1000, width=25, a=10, frames_per_t=20, overlap_every=4)
 T_RUN, T_SKIP = 0.6, 0.2
 
 
@@ -230,7 +233,7 @@ def check_bookkeeping(run):
     out, fed = int(run.result["n_out"]), int(run.result["n_inserted"])
     assert out > 100 and fed == out - int(run.result["n_parked"])
     assert int(run.result["feed_skipped"]) == 0
-    # no overlap beyond the contact model's tolerance, sampled every step
+    # no overlap beyond the contact model's tolerance (SMALL's sampling)
     tol = run.model["overlap_tol"] * run.model["D"]
     assert run.overlap["disk_disk"].max() < tol
     assert run.overlap["disk_wall"].max() < tol

@@ -33,6 +33,7 @@ from pathlib import Path
 import jinja2
 
 from workflow import figures, probes, schema
+from workflow import run
 
 REPO = Path(__file__).resolve().parent.parent
 TEMPLATES = REPO / "docs" / "templates"
@@ -110,7 +111,7 @@ def environment(fig: dict | None = None) -> jinja2.Environment:
     env.filters.update(n=number, pct=percent, spct=signed_percent)
     env.globals.update(fig=load_figures() if fig is None else fig, deck=deck,
                        figures=figures, schema=schema, math=math, refusals=refusals,
-                       deck_guards=deck_guards)
+                       deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK)
     return env
 
 
