@@ -123,6 +123,23 @@ def test_inputs_module_declares_every_scene():
     assert set(inputs.OWN) <= set(own)
 
 
+def kill_after_checkpoint(proc, rundir, t_min: float) -> None:
+    """SIGKILL the engine once its checkpoint has reached t >= t_min."""
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        try:
+            ck = checkpoint.read(rundir) if (rundir / "checkpoint.in").exists() else None
+        except checkpoint.CheckpointError:
+            # read between the engine's next checkpoint.in and its removal of
+            # the data file the one before named: poll again
+            ck = None
+        if ck and ck["t"] >= t_min:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+
+
 def test_killed_settle_resumes(tmp_path):
     variables = dict(side=8, D=0.09, t_c=1e-4, ke_rest=1e-3, t_max=1.2, t_min=0.8,
                      checkpoint_every_t=0.1)
@@ -132,14 +149,7 @@ def test_killed_settle_resumes(tmp_path):
     cmd, env = runner.engine_command("edmd", 1, DECKS / "settle.in",
                                      {k: str(v) for k, v in variables.items()})
     proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        ck = checkpoint.read(tmp_path) if (tmp_path / "checkpoint.in").exists() else None
-        if ck and ck["t"] >= 0.39:
-            break
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+    kill_after_checkpoint(proc, tmp_path, 0.39)
     assert not (tmp_path / "done.json").exists()
     ck = checkpoint.prepare(tmp_path, signature)      # the runner's resume
     assert ck is not None and ck["step"] > 0
@@ -179,14 +189,7 @@ def test_killed_hopper_resumes(tmp_path):
     cmd, env = runner.engine_command("edmd", 1, DECKS / "hopper.in",
                                      {k: str(v) for k, v in variables.items()})
     proc = subprocess.Popen(cmd, cwd=run, env=env, stdout=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        ck = checkpoint.read(run) if (run / "checkpoint.in").exists() else None
-        if ck and ck["t"] >= 0.29:
-            break
-        time.sleep(0.02)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+    kill_after_checkpoint(proc, run, 0.29)
     ck = checkpoint.prepare(run, signature)
     assert ck is not None
     out = subprocess.run(cmd + ["-var", "resume", "1"], cwd=run, env=env,
