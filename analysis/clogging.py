@@ -69,6 +69,22 @@ def difference_interval(k1: int, n1: int, k2: int, n2: int, z: float = 1.96
     return (d - float(np.hypot(p2 - l2, u1 - p1)), d + float(np.hypot(u2 - p2, p1 - l1)))
 
 
+def hole_jams(runs_by_hole: dict, z: float = 1.96) -> dict:
+    """Per hole [D] ({a: [HopperRun]}, fig 4's discharges: each ended jammed
+    or once n_stop disks were out): k jammed of n, the probability and its
+    Wilson interval at z, the disks out of each run and n_stop."""
+    table = {}
+    for a, members in sorted(runs_by_hole.items()):
+        k = sum(int(r.result["ended"]) == JAMMED for r in members)
+        n = len(members)
+        table[f"{a:g}"] = {"a_over_D": a, "jammed": k, "n_seeds": n,
+                           "jam_probability": k / n,
+                           "interval_95": wilson_interval(k, n, z),
+                           "disks_out": [len(r.exits) for r in members],
+                           "n_stop": int(members[0].record["inputs"]["n_stop"])}
+    return table
+
+
 def avalanche_sizes(outcome: Outcome) -> np.ndarray:
     """Disks out between consecutive jams of a stirred run: from the hole's
     opening to the first jam, then between one tap and the next jam. The

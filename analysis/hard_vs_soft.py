@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import clogging, fidelity, hopper, results, stability, trajectory
+from . import clogging, fidelity, hopper, results, stability
 
 Z95 = 1.96
 
@@ -55,17 +55,12 @@ def compare(soft: dict[str, list[float]], hard: dict[str, list[float]]) -> dict:
 
 def jam_counts(rundirs: list[Path]) -> dict:
     """{hole: k jammed of n, the probability and its 95% Wilson interval}
-    of hopper runs (fig 4's: ended jammed or once n_stop disks were out)."""
-    by_hole: dict[float, list[bool]] = {}
+    of hopper runs (clogging.hole_jams: fig 4's table)."""
+    by_hole: dict[float, list] = {}
     for d in rundirs:
         run = hopper.load(d)
-        by_hole.setdefault(run.a, []).append(int(run.result["ended"]) == hopper.JAMMED)
-    out = {}
-    for a, jammed in sorted(by_hole.items()):
-        k, n = int(sum(jammed)), len(jammed)
-        out[f"{a:g}"] = {"a_over_D": a, "jammed": k, "n_seeds": n, "probability": k / n,
-                         "interval_95": clogging.wilson_interval(k, n, Z95)}
-    return out
+        by_hole.setdefault(run.a, []).append(run)
+    return clogging.hole_jams(by_hole, Z95)
 
 
 def jam_difference(soft: dict, hard: dict) -> dict:
@@ -76,17 +71,17 @@ def jam_difference(soft: dict, hard: dict) -> dict:
         s, h = soft[hole], hard[hole]
         lo, hi = clogging.difference_interval(h["jammed"], h["n_seeds"], s["jammed"],
                                               s["n_seeds"], Z95)
-        out[hole] = {"difference": s["probability"] - h["probability"],
+        out[hole] = {"difference": s["jam_probability"] - h["jam_probability"],
                      "interval_95": [lo, hi], "resolved": bool(lo > 0 or hi < 0)}
     return out
 
 
 def collapse(rundir: Path) -> dict:
     """A hard-disk run at t_c = 0 recorded with its failure: whether it
-    collapsed (edmd's "inelastic collapse at t = T" error) and when [tau]."""
-    failed = trajectory.read_json(Path(rundir) / "done.json").get("failed") or ""
-    at = stability.collapse_time(failed)
-    return {"collapsed": bool(np.isfinite(at)), "t": at, "message": failed.strip().splitlines()[-1:]}
+    collapsed (edmd's "inelastic collapse at t = T" error), when [tau], and
+    the failure's last line (stability.recorded_collapse)."""
+    ended = stability.recorded_collapse(rundir)
+    return {k: ended[k] for k in ("collapsed", "t", "message")}
 
 
 def tc_series(by_tc: dict[float, list[Path]], keys: tuple[str, ...]) -> dict:

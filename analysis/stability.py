@@ -103,20 +103,30 @@ def collapse_time(failure: str) -> float:
     return float(failure.split(COLLAPSE, 1)[1].split()[0].rstrip(":,"))
 
 
+def recorded_collapse(d: Path) -> dict:
+    """A hard-disk run recorded with its failure (record_failure): the
+    failure's text (empty for a run that finished), whether it was an
+    inelastic collapse and when [T] (nan otherwise), and its last line."""
+    failed = trajectory.read_json(Path(d) / "done.json").get("failed") or ""
+    t = collapse_time(failed)
+    return {"failed": failed, "collapsed": bool(np.isfinite(t)), "t": t,
+            "message": failed.strip().splitlines()[-1:]}
+
+
 def collapse_point(d: Path, values: dict) -> dict:
     """A hard-disk gas run of the collapse map: its (e, eta, t_c), how it
     ended (finished, inelastic collapse at t, or its event budget spent)
     and the collisions per disk it made (its last GAS row, or its events)."""
-    failed = trajectory.read_json(d / "done.json").get("failed") or ""
-    t_end = collapse_time(failed)
-    outcome = "collapse" if np.isfinite(t_end) else "budget" if "event limit" in failed else \
+    ended = recorded_collapse(d)
+    failed, t_end = ended["failed"], ended["t"]
+    outcome = "collapse" if ended["collapsed"] else "budget" if "event limit" in failed else \
         "failed" if failed else "finished"
     events = settling.read_columns(d / "events.txt", 10) if (d / "events.txt").exists() else None
     n = int(trajectory.read_printed(d, "GAS PARAMETERS")["N"])
     per_disk = float(2 * events[-1, 1] / n) if events is not None and len(events) else float("nan")
     return {"kind": "collapse", "e": float(values["e"]), "eta": float(values["eta"]),
             "t_c": float(values["t_c"]), "outcome": outcome, "t_collapse": t_end,
-            "collisions_per_disk": per_disk, "message": failed.strip().splitlines()[-1:]}
+            "collisions_per_disk": per_disk, "message": ended["message"]}
 
 
 def measure(rundir: Path, facts: dict) -> dict:

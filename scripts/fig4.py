@@ -56,17 +56,10 @@ def rule_table(runs: dict) -> tuple[dict, dict]:
         if role.startswith("rule/"):
             run = hopper.load(d)
             by_hole[run.a].append(run)
-    table = {}
-    for a, members in sorted(by_hole.items()):
-        jammed = [int(r.result["ended"]) == hopper.JAMMED for r in members]
-        k, n = int(sum(jammed)), len(members)
-        table[f"{a:g}"] = {"a_over_D": a, "jammed": k, "n_seeds": n,
-                           "jam_probability": k / n,
-                           "interval_95": clogging.wilson_interval(k, n, Z95),
-                           "disks_out": [len(r.exits) for r in members],
-                           "n_stop": int(members[0].record["inputs"]["n_stop"])}
-        shown[a] = next((r for r, j in zip(members, jammed) if j), members[0])
-    return table, shown
+    for a, members in by_hole.items():
+        shown[a] = next((r for r in members if int(r.result["ended"]) == hopper.JAMMED),
+                        members[0])
+    return clogging.hole_jams(by_hole, Z95), shown
 
 
 def draw_probability(ax, table: dict) -> None:

@@ -121,7 +121,7 @@ def draw_jams(ax, jams: dict) -> None:
     """(d) fig 4's jamming probability per engine and hole (95% Wilson)."""
     for j, (engine, table) in enumerate(jams.items()):
         for row in table.values():
-            p, (lo, hi) = row["probability"], row["interval_95"]
+            p, (lo, hi) = row["jam_probability"], row["interval_95"]
             ax.errorbar(row["a_over_D"] + (j - 1) * 0.15, p, yerr=[[p - lo], [hi - p]],
                         marker="o", capsize=3, color=COLOURS[engine], ls="none",
                         label=engine if row is next(iter(table.values())) else None)

@@ -78,3 +78,22 @@ def test_exponential_sizes_give_a_straight_survival():
     keep = P > 0.01
     slope = np.polyfit(s[keep], np.log(P[keep]), 1)[0]
     assert slope == pytest.approx(-1 / 30.5, rel=0.1)
+
+
+def test_hole_jams_counts_per_hole_with_wilson_intervals():
+    """Fig 4's table (clogging.hole_jams): per hole, k jammed of n with the
+    Wilson interval, the disks out of each run and n_stop."""
+    from types import SimpleNamespace
+    from analysis.hopper import JAMMED, N_STOP
+
+    def run(ended, out):
+        return SimpleNamespace(result={"ended": ended}, exits=[0] * out,
+                               record={"inputs": {"n_stop": "100"}})
+    table = clogging.hole_jams({3.0: [run(JAMMED, 12), run(N_STOP, 100), run(JAMMED, 7)],
+                                5.0: [run(N_STOP, 100)] * 4}, 1.96)
+    three = table["3"]
+    assert (three["jammed"], three["n_seeds"], three["disks_out"], three["n_stop"]) \
+        == (2, 3, [12, 100, 7], 100)
+    assert three["jam_probability"] == pytest.approx(2 / 3)
+    assert tuple(three["interval_95"]) == pytest.approx(clogging.wilson_interval(2, 3, 1.96))
+    assert table["5"]["jammed"] == 0 and table["5"]["interval_95"][0] == 0.0

@@ -39,7 +39,7 @@ def test_jam_difference_uses_newcombe_intervals():
     """0 of 10 against 10 of 10 is resolved; 0 of 10 against 1 of 10 is not
     (Newcombe's 95% interval holds 0)."""
     def count(k, n):
-        return {"jammed": k, "n_seeds": n, "probability": k / n}
+        return {"jammed": k, "n_seeds": n, "jam_probability": k / n}
     out = hard_vs_soft.jam_difference({"3": count(10, 10), "5": count(1, 10)},
                                       {"3": count(0, 10), "5": count(0, 10)})
     assert out["3"]["resolved"] and out["3"]["difference"] == 1.0
