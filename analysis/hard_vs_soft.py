@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import clogging, fidelity, hopper, results, stability
+from . import clogging, fidelity, hopper, results, stability, trajectory
 
 Z95 = 1.96
 
@@ -106,3 +106,38 @@ def relative_rows(comparison: dict) -> list[dict]:
             rows.append({"number": key, "relative": d["relative"],
                          "interval": d["relative_interval"], "resolved": d["resolved"]})
     return rows
+
+
+def eos_deficits(eos: dict, hard: str) -> dict:
+    """{soft engine: {eta: [{overlap_tol, relative, error, peak overlap}]}}:
+    the soft gas's Z / the hard gas's Z - 1 at the same area fraction, with
+    its standard error (the two block errors in quadrature), from eos
+    ({engine: {overlap_tol: [gas.run_summary rows]}}; the hard engine's
+    under "0")."""
+    hard_rows = {r["eta"]: r for r in eos.get(hard, {}).get("0", [])}
+    out: dict = {}
+    for engine, by_tol in eos.items():
+        if engine == hard:
+            continue
+        for tol, rows in by_tol.items():
+            for r in rows:
+                h = hard_rows.get(r["eta"])
+                if h is None:
+                    continue
+                out.setdefault(engine, {}).setdefault(f"{r['eta']:g}", []).append(
+                    {"overlap_tol": float(tol), "relative": r["Z"] / h["Z"] - 1,
+                     "error": abs(r["Z"] / h["Z"]) * float(np.hypot(r["Z_err"] / r["Z"],
+                                                                    h["Z_err"] / h["Z"])),
+                     "peak_overlap_over_D": r.get("peak_overlap_over_D")})
+    for by_eta in out.values():
+        for rows in by_eta.values():
+            rows.sort(key=lambda p: p["overlap_tol"])
+    return out
+
+
+def wall_seconds(members_by_kind: dict[str, list[Path]]) -> dict:
+    """{scene kind: mean_interval of its runs' wall seconds [s]} (done.json)."""
+    return {kind: results.mean_interval([trajectory.read_run(d)["wall_seconds"]
+                                         for d in dirs])
+            for kind, dirs in members_by_kind.items()}
+

@@ -20,7 +20,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import gas, hard_vs_soft, results, trajectory
+from analysis import gas, hard_vs_soft, trajectory
 from scripts import figio
 
 COLOURS = {"lammps": "C0", "liggghts": "C1", "edmd": "k"}
@@ -50,14 +50,13 @@ def eos_table(gas_runs: dict) -> dict:
     return out
 
 
-def draw_eos(ax_z, ax_d, eos: dict, hard: str) -> dict:
+def draw_eos(ax_z, ax_d, eos: dict, deficits: dict, hard: str) -> None:
     """(a) Z(eta) with Luding's EoS; (b) soft Z / hard Z - 1 against
-    overlap_tol, a line per eta. Returns the deficits plotted."""
+    overlap_tol, a line per eta (hard_vs_soft.eos_deficits, in overlap_tol
+    order)."""
     eta = np.linspace(0.05, 0.7, 200)
     ax_z.plot(eta, [gas.luding_Z(x) for x in eta], color="grey", lw=1,
               label="Luding (2001), hard disks")
-    hard_rows = {r["eta"]: r for r in eos.get(hard, {}).get("0", [])}
-    deficits: dict = {}
     markers = {"0.01": "o", "0.003": "s", "0.001": "^"}
     for engine, by_tol in eos.items():
         for tol, rows in by_tol.items():
@@ -66,17 +65,6 @@ def draw_eos(ax_z, ax_d, eos: dict, hard: str) -> dict:
                           ls="none", marker="*" if engine == hard else markers.get(tol, "d"),
                           ms=7 if engine == hard else 4, color=COLOURS.get(engine, "C3"),
                           label=f"{engine}" + ("" if engine == hard else f", overlap_tol {tol}"))
-            if engine == hard:
-                continue
-            for r in rows:
-                h = hard_rows.get(r["eta"])
-                if h is None:
-                    continue
-                rel = r["Z"] / h["Z"] - 1
-                err = abs(r["Z"] / h["Z"]) * np.hypot(r["Z_err"] / r["Z"], h["Z_err"] / h["Z"])
-                deficits.setdefault(engine, {}).setdefault(f"{r['eta']:g}", []).append(
-                    {"overlap_tol": float(tol), "relative": rel, "error": err,
-                     "peak_overlap_over_D": r.get("peak_overlap_over_D")})
     ax_z.set_yscale("log")
     ax_z.set_xlabel("area fraction eta")
     ax_z.set_ylabel("Z = P A / (N kT)")
@@ -84,7 +72,6 @@ def draw_eos(ax_z, ax_d, eos: dict, hard: str) -> dict:
     ax_z.legend(fontsize=6.5)
     for engine, by_eta in deficits.items():
         for k, (eta_key, pts) in enumerate(sorted(by_eta.items())):
-            pts.sort(key=lambda p: p["overlap_tol"])
             ax_d.errorbar([p["overlap_tol"] for p in pts], [p["relative"] for p in pts],
                           yerr=[1.96 * p["error"] for p in pts], marker="o", capsize=2,
                           color=f"C{k}", ls="-" if engine == "lammps" else "--",
@@ -95,7 +82,6 @@ def draw_eos(ax_z, ax_d, eos: dict, hard: str) -> dict:
     ax_d.set_ylabel("Z soft / Z hard - 1 (95%)")
     ax_d.set_title("(b) the pressure error of quasi-hard disks", fontsize=9)
     ax_d.legend(fontsize=6, ncol=2)
-    return deficits
 
 
 def draw_forest(ax, comparisons: dict) -> None:
@@ -160,15 +146,14 @@ def draw_tc(ax, tc: dict, soft: dict, t_c_default: float) -> None:
 
 def costs(groups: dict) -> dict:
     """{scene kind: {engine: mean_interval of the runs' wall seconds}} of the
-    paper's scenes (done.json; one core each)."""
+    paper's scenes (one core each)."""
     out: dict = {}
     for engine, members in groups.get("scenes", {}).items():
         by_kind: dict = {}
         for rest, d in members:
-            kind = rest.split("/")[2]
-            by_kind.setdefault(kind, []).append(trajectory.read_run(d)["wall_seconds"])
-        for kind, walls in by_kind.items():
-            out.setdefault(kind, {})[engine] = results.mean_interval(walls)
+            by_kind.setdefault(rest.split("/")[2], []).append(d)
+        for kind, walls in hard_vs_soft.wall_seconds(by_kind).items():
+            out.setdefault(kind, {})[engine] = walls
     return out
 
 
@@ -211,7 +196,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     eos = eos_table(groups.get("gas", {}))
 
     fig, axes = plt.subplots(2, 3, figsize=(18, 10), layout="constrained")
-    deficits = draw_eos(axes[0, 0], axes[0, 1], eos, hard)
+    deficits = hard_vs_soft.eos_deficits(eos, hard)
+    draw_eos(axes[0, 0], axes[0, 1], eos, deficits, hard)
     draw_forest(axes[0, 2], comparisons)
     draw_jams(axes[1, 0], jams)
     draw_tc(axes[1, 1], tc, comparisons, facts["t_c_default"])

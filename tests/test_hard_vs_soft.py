@@ -70,3 +70,20 @@ def test_relative_rows_keep_only_finite_differences():
                                             "resolved": False}}}
     rows = hard_vs_soft.relative_rows(comparison)
     assert [r["number"] for r in rows] == ["a"]
+
+
+def test_eos_deficits_are_soft_over_hard_at_the_same_eta():
+    """Soft Z / hard Z - 1 per engine and area fraction, in overlap_tol
+    order, its error the two block errors in quadrature; an area fraction
+    the hard gas lacks is left out."""
+    def row(eta, Z, err):
+        return {"eta": eta, "Z": Z, "Z_err": err, "peak_overlap_over_D": 0.0}
+    eos = {"edmd": {"0": [row(0.5, 4.0, 0.04)]},
+           "lammps": {"0.1": [row(0.5, 3.6, 0.03), row(0.2, 1.5, 0.01)],
+                      "0.01": [row(0.5, 3.96, 0.03)]}}
+    out = hard_vs_soft.eos_deficits(eos, "edmd")
+    assert set(out) == {"lammps"} and set(out["lammps"]) == {"0.5"}
+    rows = out["lammps"]["0.5"]
+    assert [r["overlap_tol"] for r in rows] == [0.01, 0.1]
+    assert rows[1]["relative"] == pytest.approx(-0.1)
+    assert rows[1]["error"] == pytest.approx(0.9 * np.hypot(0.03 / 3.6, 0.04 / 4.0))

@@ -469,14 +469,16 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     # a setting is judged on the engine the settings choose: an input of
     # one engine only (edmd's t_c) is no input of the default engine
     engine = {k: v for k, v in settings.items() if k == "engine"}
-    reference = {"engine": runs(fig, {}), "": runs(fig, engine)}
+    default_runs = runs(fig, {})
+    engine_runs = runs(fig, engine) if engine else default_runs
     kept = {}
     for name, text in sorted(settings.items()):
-        context = {} if name == "engine" else engine
-        alone = runs(fig, {**context, name: text})
-        own = name in fig.settings and resolve_settings(fig, {name: text})[name] \
-            != fig.settings[name]
-        if alone != reference["engine" if name == "engine" else ""] or own:
+        if name == "engine":
+            changes_runs = engine_runs != default_runs
+        else:
+            changes_runs = runs(fig, {**engine, name: text}) != engine_runs
+        if changes_runs or (name in fig.settings and
+                            resolve_settings(fig, {name: text})[name] != fig.settings[name]):
             kept[name] = text
     if not kept:
         return ""
