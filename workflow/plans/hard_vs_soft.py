@@ -22,7 +22,9 @@ from workflow import schema
 from workflow.figures import Figure, Plan
 from workflow.plans import fig4, fig6, paper_table
 
-D_SCENES = 0.025
+# the discharge deck's D (the paper-table D its numbers fit best), read
+# from the deck: the settled bed and the vibrated beds are compared at it too
+D_SCENES = float(schema.specs("hopper")["D"].default)
 SEEDS = fig6.SEEDS
 TC = (1e-5, 1e-4)
 ETAS = (0.2, 0.5, 0.65)
