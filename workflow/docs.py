@@ -90,8 +90,10 @@ def deck(scene: str, name: str) -> str:
 
 def refusals() -> list[tuple[str, str]]:
     """(input, message) of every probe (workflow/probes.py), as the code
-    answers now: the page holds the messages the tests check."""
-    return [(p.label, probes.answer(p).replace("|", "\\|")) for p in probes.PROBES]
+    answers now: the page holds the messages the tests check, the checkout's
+    path written CHECKOUT so that the page is the same in every clone."""
+    return [(p.label, probes.answer(p).replace(str(REPO), "CHECKOUT").replace("|", "\\|"))
+            for p in probes.PROBES]
 
 
 def deck_guards() -> list[tuple[str, str]]:
