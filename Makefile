@@ -97,7 +97,7 @@ run: | $(VENV_OK) $(LIGGGHTS_OK)
 # ---- benchmarks (always rerun, one configuration at a time) ----------------
 bench: | $(VENV_OK) $(LIGGGHTS_OK)
 	$(BUILD) bench --runs-below bench --cores 1 \
-	  -- --forcerun settle hopper vibrate silo chute bench_lj figure_bench
+	  -- --forcerun settle hopper vibrate silo chute bench_lj gas figure_bench
 
 # the tiers' wall times from an empty RUNS, in the order a fresh clone builds them
 bench-tiers: | $(VENV_OK) $(LIGGGHTS_OK)

@@ -19,6 +19,7 @@ from .trajectory import DataError
 
 LOOP = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps "
                   r"with (\d+) atoms")
+EDMD_EVENTS = re.compile(r"^EDMD EVENTS: (.*)$", flags=re.M)
 
 
 def loop_lines(rundir: str | Path) -> list[tuple[float, int, int]]:
@@ -31,6 +32,19 @@ def loop_lines(rundir: str | Path) -> list[tuple[float, int, int]]:
     if not out:
         raise DataError(f"{screen}: no Loop time line")
     return out
+
+
+def event_counts(rundir: str | Path) -> dict:
+    """The event-driven engine's closing line (EDMD EVENTS: name value
+    pairs) as a dict of numbers: events, seconds (its loop's wall seconds,
+    the kernels compiled before), events_per_second and the counts by kind
+    (collisions_disk_disk, cell_crossings, stale_events, ...)."""
+    screen = Path(rundir) / "screen.log"
+    found = EDMD_EVENTS.findall(screen.read_text(errors="replace")) if screen.is_file() else []
+    if not found:
+        raise DataError(f"{screen}: no EDMD EVENTS line (not an edmd run, or unfinished)")
+    words = found[-1].split()
+    return {k: float(v) for k, v in zip(words[::2], words[1::2])}
 
 
 def _done(rundir: Path) -> dict | None:

@@ -100,6 +100,12 @@ class Clock:
 
     def __init__(self, system, step0: int):
         self.system = system
+        # the kernels compiled (or loaded from numba's cache) before the clock
+        # starts, as LAMMPS's setup is outside its Loop time: zero events at
+        # the present time, and the samplers the scenes call
+        system.run(system.time, max_events=0)
+        system.state()
+        system.max_pair_overlap()
         self.t0 = time.perf_counter()
         self.events0 = system.counters()["events"]
         self.step0 = step0

@@ -7,7 +7,8 @@ Roles (workflow/plans/bench.py): `LABEL/NP`, every configuration on 1 and 2
 ranks: the settling run (LAMMPS gran/hooke, LAMMPS pair granular with the
 same frictionless contact, LIGGGHTS hooke/stiffness), the constant-head
 silo at the size of `make beverloo`, LAMMPS's bench/in.chute from a flowing
-state, and bench/in.lj (the machine's calibration).
+state, bench/in.lj (the machine's calibration), and the event-driven
+engine (edmd) on 900 disks, in events per second.
 The figure: atom-steps per second from the engines' own "Loop time" lines
 (start-up left out; for the chute only its timed run), each scene as a
 ratio to the chute of the same bench, the chute and lj as ratios to their
@@ -37,24 +38,28 @@ PUBLISHED = {
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 
 
-def breakdown(rundir: Path) -> dict | None:
-    """Seconds per section of the engine's timing table, summed over the
-    run commands timed (the chute: its last one). LAMMPS prints a table
-    (`Pair | min | avg | ...`); LIGGGHTS 3.8 prints `Pair  time (%) = s (pct)`
-    lines and has no Modify line (its fixes are in Other). None when the
-    run printed no table (the silo's re-feed loop runs with `pre no post
-    no`): no breakdown, rather than one of zeros."""
+def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
+    """Seconds per section of the engine's timing tables, summed over the
+    run commands (last_only: the last one, as the chute and lj are timed).
+    Each table follows its run's Loop time line. LAMMPS prints a table
+    (`Pair | min | avg | max ...`, Other with its avg only); LIGGGHTS 3.8
+    prints `Pair  time (%) = s (pct)` lines and has no Modify line (its
+    fixes are in Other). None when the runs printed no table (the silo's
+    re-feed loop runs with `pre no post no`): no breakdown, rather than
+    one of zeros."""
     text = (Path(rundir) / "screen.log").read_text(errors="replace")
+    tables = text.split("Loop time of")[1:]
     out = {k: 0.0 for k in SECTIONS}
     found = False
-    for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)\s*\|"
-                         r"\s*([\d.eE+-]+)?", text, flags=re.M):
-        out[m.group(1)] += float(m.group(3) or m.group(2))
-        found = True
-    for m in re.finditer(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = ([\d.eE+-]+)",
-                         text, flags=re.M):
-        out["Output" if m.group(1) == "Outpt" else m.group(1)] += float(m.group(2))
-        found = True
+    for table in tables[-1:] if last_only else tables:
+        for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)?"
+                             r"\s*\|\s*([\d.eE+-]+)", table, flags=re.M):
+            out[m.group(1)] += float(m.group(3))        # the avg column
+            found = True
+        for m in re.finditer(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = ([\d.eE+-]+)",
+                             table, flags=re.M):
+            out["Output" if m.group(1) == "Outpt" else m.group(1)] += float(m.group(2))
+            found = True
     return out if found else None
 
 
@@ -71,7 +76,8 @@ def measure(rundir: Path, label: str) -> dict:
     record = trajectory.read_run(rundir)
     params = trajectory.read_json(Path(rundir) / "params.json")
     loops = cost.loop_lines(rundir)
-    if params["scene"] in ("chute", "bench_lj"):
+    timed_last = params["scene"] in ("chute", "bench_lj")
+    if timed_last:
         loops = loops[-1:]          # the timed run alone
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
@@ -83,7 +89,7 @@ def measure(rundir: Path, label: str) -> dict:
             "atoms": round(atom_steps / steps), "steps": steps,
             "loop_seconds": seconds, "wall_seconds": record["wall_seconds"],
             "atom_steps_per_second": atom_steps / seconds,
-            "timing_breakdown_seconds": breakdown(rundir), **neighbours(rundir),
+            "timing_breakdown_seconds": breakdown(rundir, timed_last), **neighbours(rundir),
             "run": params["name"]}
 
 
@@ -98,8 +104,32 @@ def speed_units(rows: list[dict]) -> dict:
             "chute_lj_scaled": PUBLISHED["chute"]["atom_steps_per_second"] * ratio}
 
 
+def measure_events(rundir: Path, label: str) -> dict:
+    """An event-driven run: events per second of its loop, and the share of
+    each kind of event."""
+    record = trajectory.read_run(rundir)
+    params = trajectory.read_json(Path(rundir) / "params.json")
+    c = cost.event_counts(rundir)
+    return {"configuration": f"{params['scene']}/{label}", "label": label,
+            "scene": params["scene"], "engine": record["engine"],
+            "engine_version": record["engine_version"], "np": record["np"],
+            "atoms": cost.loop_lines(rundir)[-1][2], "events": int(c["events"]),
+            "loop_seconds": c["seconds"], "events_per_second": c["events_per_second"],
+            "share": {k: c[k] / c["events"] for k in ("collisions_disk_disk",
+                                                     "collisions_disk_wall", "stale_events",
+                                                     "cell_crossings")},
+            "tc_elastic_share_of_disk_disk": (c["tc_elastic_disk_disk"]
+                                              / max(c["collisions_disk_disk"], 1)),
+            "run": params["name"]}
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
-    rows = [measure(d, role.rsplit("/", 1)[0]) for role, d in runs.items()]
+    kinds = {role: trajectory.read_json(Path(d) / "params.json")["engine"]
+             for role, d in runs.items()}
+    events = [measure_events(d, role.rsplit("/", 1)[0]) for role, d in runs.items()
+              if kinds[role] == "edmd"]
+    rows = [measure(d, role.rsplit("/", 1)[0]) for role, d in runs.items()
+            if kinds[role] != "edmd"]
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
     units = speed_units(rows)
     for r in rows:
@@ -112,10 +142,10 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         pub = PUBLISHED.get(r["scene"])
         if pub and r["np"] == 1:
             r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
-    report(stem, rows, {**facts, "speed_units": units})
+    report(stem, rows, events, {**facts, "speed_units": units})
 
 
-def report(stem: str, rows: list[dict], facts: dict) -> None:
+def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
     print(f"{'configuration':52s} {'ranks':>5s} {'loop s':>8s} {'steps':>9s} "
           f"{'atom-steps/s':>13s} {'/ chute':>8s} {'/ chute*lj':>10s} {'neigh/atom':>10s}")
     for scene in dict.fromkeys(r["scene"] for r in rows):
@@ -138,7 +168,11 @@ def report(stem: str, rows: list[dict], facts: dict) -> None:
                   f"{r['over_published_1_rank']:.2f} of the published "
                   f"{pub['atom_steps_per_second']:.4g} ({pub['log']}); neighbours per atom "
                   f"{r['neighbours_per_atom']:.3g} (published {pub['neighbours_per_atom']:.3g})")
-    plot(stem, rows, facts)
+    for r in events:
+        print(f"{r['configuration']}: {r['events_per_second']:.3g} events/s on 1 core "
+              f"({r['events']} events in {r['loop_seconds']:.2f} s; goal "
+              f"{facts['edmd_goal_events_per_second']:.0e} dense)")
+    plot(stem, rows, events, facts)
 
 
 def speed_ups(rows: list[dict]) -> dict:
@@ -147,45 +181,51 @@ def speed_ups(rows: list[dict]) -> dict:
     return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
 
 
-def plot(stem: str, rows: list[dict], facts: dict) -> None:
-    """Bars in run order, the settling configurations then the chute after a
-    gap; one colour per configuration, 2 ranks hatched."""
-    fig, ax = plt.subplots(figsize=(8, 4), layout="constrained")
-    configs = list(dict.fromkeys(r["configuration"] for r in rows))
-    x, pos, scene = [], 0.0, rows[0]["scene"]
+def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
+    """Left: one horizontal bar per configuration and rank count, grouped by
+    scene in run order (2 ranks hatched), atom-steps/s with the published
+    chute scaled by this machine's lj as the goal line. Right: the
+    event-driven engine's events per second against its goal."""
+    fig, (ax, ev) = plt.subplots(1, 2, figsize=(11, 0.9 + 0.27 * len(rows)),
+                                 layout="constrained", width_ratios=(3, 1))
+    scenes = list(dict.fromkeys(r["scene"] for r in rows))
+    y, pos, scene = [], 0.0, rows[0]["scene"]
     for r in rows:
         if r["scene"] != scene:
-            pos += 0.8  # the gap between the scenes
+            pos += 0.6  # the gap between the scenes
             scene = r["scene"]
-        x.append(pos)
+        y.append(pos)
         pos += 1.0
-    legend = {}
-    for xi, r in zip(x, rows):
+    for yi, r in zip(y, rows):
         rate = r["atom_steps_per_second"]
-        bars = ax.bar(xi, rate, width=0.9,
-                      color=f"C{configs.index(r['configuration'])}",
-                      hatch="//" if r["np"] > 1 else None, edgecolor="k",
-                      lw=0.5)
-        legend.setdefault(r["label"], bars)
-        ax.text(xi, rate, f"{rate:.2g}", ha="center", va="bottom", fontsize=7)
-    ax.set_xticks(x, [f"{r['np']} rank{'s' if r['np'] > 1 else ''}"
-                      for r in rows], fontsize=8)
-    ax.legend(legend.values(), legend.keys(), fontsize=7, loc="upper left",
-              title=f"machine: {os.cpu_count()} cores", title_fontsize=7)
-    ax.set_ylabel("atom-steps per second")
-    ax.margins(y=0.35)
-    for scene in dict.fromkeys(r["scene"] for r in rows):
-        xs = [xi for xi, r in zip(x, rows) if r["scene"] == scene]
-        atoms = next(r["atoms"] for r in rows if r["scene"] == scene)
-        label = {"settle": f"settling run, {atoms} disks (2D)",
-                 "silo": f"silo, {atoms} disks (2D)",
-                 "chute": f"LAMMPS chute, {atoms} spheres (3D)",
-                 "bench_lj": f"LAMMPS lj, {atoms} atoms (3D)"}.get(scene, scene)
-        ax.text(sum(xs) / len(xs), 1.01, label, ha="center", va="bottom",
-                fontsize=9, transform=ax.get_xaxis_transform())
+        ax.barh(yi, rate, height=0.8, color=f"C{scenes.index(r['scene'])}",
+                hatch="//" if r["np"] > 1 else None, edgecolor="k", lw=0.5)
+        ax.text(rate, yi, f" {rate:.2g}", ha="left", va="center", fontsize=7)
+    ax.set_yticks(y, [f"{r['label']}, {r['np']} rank{'s' if r['np'] > 1 else ''} "
+                      f"({r['atoms']} {'spheres' if r['scene'] == 'chute' else 'atoms' if r['scene'] == 'bench_lj' else 'disks'})"
+                      for r in rows], fontsize=7)
+    ax.invert_yaxis()
+    goal = facts["speed_units"]["chute_lj_scaled"]
+    ax.axvline(goal, color="k", ls="--", lw=0.8,
+               label="published chute x this machine's lj (the goal, 1 rank)")
+    ax.set_xlabel(f"atom-steps per second (machine: {os.cpu_count()} cores)")
+    ax.margins(x=0.15)
+    ax.legend(fontsize=7, loc="lower right")
+    for i, r in enumerate(events):
+        ev.bar(i, r["events_per_second"], width=0.8, color=f"C{i}", edgecolor="k", lw=0.5)
+        ev.text(i, r["events_per_second"], f"{r['events_per_second']:.2g}", ha="center",
+                va="bottom", fontsize=7)
+    ev.axhline(facts["edmd_goal_events_per_second"], color="k", ls="--", lw=0.8,
+               label="goal (dense)")
+    ev.set_xticks(range(len(events)), [r["label"].removeprefix("edmd ") for r in events],
+                  rotation=30, ha="right", fontsize=7)
+    ev.set_ylabel("events per second (edmd, 1 core)")
+    ev.margins(y=0.25)
+    ev.legend(fontsize=7, loc="upper left")
     figio.save(fig, stem, {"cores": os.cpu_count(), **facts, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
-                           "engines": figio.engines(rows), "runs": rows})
+                           "engines": figio.engines(rows + events), "runs": rows,
+                           "event_driven": events})
 
 
 if __name__ == "__main__":

@@ -68,6 +68,10 @@ def test_chute_keeps_every_sphere(run_scene):
     row = bench.measure(rundir, "chute")
     assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
     assert row["neighbours_per_atom"] > 0
+    # the timing table's sections (Other has no min or max column) add up
+    # to the timed run's loop seconds, to the table's rounding
+    assert sum(row["timing_breakdown_seconds"].values()) == pytest.approx(
+        row["loop_seconds"], rel=0.02, abs=2e-3)
 
 
 def test_chute_refuses_liggghts(run_scene, raw_engine):

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import trajectory
+from analysis import cost, trajectory
 from analysis.settling import read_columns
 from conftest import edmd_cli as cli
 from edmd import inputs
@@ -217,3 +217,10 @@ def test_a_run_through_the_runner_finishes(tmp_path, scene, variables):
     screen = (tmp_path / "run" / "screen.log").read_text()
     t_c = decks.inputs(DECKS / "edmd" / "contact.in", "edmd")["t_c"].default
     assert f" t_c {float(t_c):g} " in screen
+    # the closing line make bench reads: every event is of one kind, and the
+    # rate is the count over the loop's seconds
+    c = cost.event_counts(tmp_path / "run")
+    assert c["events"] > 0 and c["events"] == c["events_total"] == (
+        c["collisions_disk_disk"] + c["collisions_disk_wall"] + c["cell_crossings"]
+        + c["stale_events"])
+    assert c["events_per_second"] == pytest.approx(c["events"] / c["seconds"], rel=1e-4)

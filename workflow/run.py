@@ -132,7 +132,9 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         lmp, mpirun, libdir = lammps_paths()
         env["LD_LIBRARY_PATH"] = os.pathsep.join(
             p for p in (str(libdir), env.get("LD_LIBRARY_PATH", "")) if p)
-        env.setdefault("OMP_NUM_THREADS", "1")
+        # one thread a rank: Snakemake exports OMP_NUM_THREADS = the job's
+        # threads (= its ranks), which gave each of 2 ranks 2 threads
+        env["OMP_NUM_THREADS"] = "1"
         # no log file: the runner keeps the whole output in screen.log
         exe = [str(lmp), "-in", str(deck), "-log", "none", "-nocite"]
         launcher = [str(mpirun), "-n", str(np_ranks)] if np_ranks > 1 else []

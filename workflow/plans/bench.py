@@ -8,7 +8,8 @@ Coulomb friction, rolling resistance on the polydisperse bed, as fig 3 and
 the constant-head silo at the size of `make beverloo`; LAMMPS's
 bench/in.chute from a flowing state made once by the deck's own start
 (CHUTE_STATE; not remade), and bench/in.lj (the machine's calibration). One
-rank each, and the settling run, the silo and the chute on two. Every
+rank each, and the settling run, the silo and the chute on two; the
+event-driven engine on 900 disks, dense and dilute, in events/s. Every
 setting, NP too, leaves the benchmark alone."""
 from workflow.figures import ALL_PINNED, Figure, Plan
 from workflow.plans import models
@@ -20,6 +21,9 @@ CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
 HOPPER = {"a": 10, "t_max": 0.3}
 VIBRATE = {"A_D": 0.1, "omega": 3000, "t_run": 0.05, "kT_start": 1.4, "e": 0.97}
+EDMD_DENSE = {"engine": "edmd", "side": 30, "eta": 0.65, "t_run": 3}
+EDMD_DILUTE = {"engine": "edmd", "side": 30, "eta": 0.05, "t_run": 30, "samples_per_t": 20,
+               "frames_per_t": 1}
 CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("settle", "LAMMPS gran/hooke, the paper's rule", {}, RANKS),
     ("settle", "LAMMPS granular, the paper's rule", {"lammps_pair": "granular"}, (1,)),
@@ -36,7 +40,15 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("silo", "LIGGGHTS silo (static split)", {**SILO, "engine": "liggghts"}, RANKS),
     ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}, RANKS),
     ("bench_lj", "LAMMPS lj (calibration)", LJ, RANKS),
+    # the event-driven engine, in events per second (issue 22's goal: 1e6
+    # dense): 900 elastic disks of the gas deck, dense and dilute (the
+    # dilute gas sampled less often, so that its loop is events, not
+    # samples), and the paper's settling run
+    ("gas", "edmd dense fluid (eta 0.65)", EDMD_DENSE, (1,)),
+    ("gas", "edmd dilute gas (eta 0.05)", EDMD_DILUTE, (1,)),
+    ("settle", "edmd settling, the paper's rule", {"engine": "edmd"}, (1,)),
 )
+EDMD_GOAL_EVENTS_PER_SECOND = 1e6
 
 
 def plan(settings: dict) -> list[Plan]:
@@ -45,7 +57,8 @@ def plan(settings: dict) -> list[Plan]:
 
 
 def facts(settings: dict) -> dict:
-    return {"silo": SILO, "chute": CHUTE, "chute_state": CHUTE_STATE, "lj": LJ}
+    return {"silo": SILO, "chute": CHUTE, "chute_state": CHUTE_STATE, "lj": LJ,
+            "edmd_goal_events_per_second": EDMD_GOAL_EVENTS_PER_SECOND}
 
 
 FIGURE = Figure("bench", "bench", plan, script="scripts.bench", facts=facts,
