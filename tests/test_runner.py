@@ -26,6 +26,15 @@ def test_two_ranks_make_one_two_rank_job(run_scene, engine):
     assert record["engine_version"].startswith(engine.upper())
 
 
+def test_lammps_ranks_run_one_thread_each(run_scene, monkeypatch):
+    """Snakemake exports OMP_NUM_THREADS = a job's threads (its ranks): a
+    2-rank LAMMPS job must still run 1 OpenMP thread a rank, not 2 x 2 on
+    2 cores."""
+    monkeypatch.setenv("OMP_NUM_THREADS", "2")
+    rundir = run_scene("collision", "lammps", np=2)
+    assert "2 MPI tasks x 1 OpenMP threads" in (rundir / "screen.log").read_text()
+
+
 @pytest.mark.engine
 @pytest.mark.parametrize("np_ranks", [1, 2])
 @pytest.mark.parametrize("engine", ENGINES)
