@@ -142,6 +142,10 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         pub = PUBLISHED.get(r["scene"])
         if pub and r["np"] == 1:
             r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
+    for r in events:
+        # what the published logs' machine would do: this machine's rate
+        # over its lj ratio
+        r["events_per_second_lj_scaled"] = r["events_per_second"] / units["lj_over_published"]
     report(stem, rows, events, {**facts, "speed_units": units})
 
 
@@ -170,7 +174,8 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
                   f"{r['neighbours_per_atom']:.3g} (published {pub['neighbours_per_atom']:.3g})")
     for r in events:
         print(f"{r['configuration']}: {r['events_per_second']:.3g} events/s on 1 core "
-              f"({r['events']} events in {r['loop_seconds']:.2f} s; goal "
+              f"({r['events']} events in {r['loop_seconds']:.2f} s; "
+              f"{r['events_per_second_lj_scaled']:.3g} scaled by lj; goal "
               f"{facts['edmd_goal_events_per_second']:.0e} dense)")
     plot(stem, rows, events, facts)
 

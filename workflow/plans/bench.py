@@ -21,7 +21,7 @@ CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
 HOPPER = {"a": 10, "t_max": 0.3}
 VIBRATE = {"A_D": 0.1, "omega": 3000, "t_run": 0.05, "kT_start": 1.4, "e": 0.97}
-EDMD_DENSE = {"engine": "edmd", "side": 30, "eta": 0.65, "t_run": 3}
+EDMD_DENSE = {"engine": "edmd", "side": 30, "eta": 0.65, "t_run": 3, "frames_per_t": 1}
 EDMD_DILUTE = {"engine": "edmd", "side": 30, "eta": 0.05, "t_run": 30, "samples_per_t": 20,
                "frames_per_t": 1}
 CONFIGURATIONS = (   # (scene, label, inputs, ranks)
@@ -41,9 +41,10 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("chute", "LAMMPS chute (gran/hooke/history)", {**CHUTE, **CHUTE_STATE}, RANKS),
     ("bench_lj", "LAMMPS lj (calibration)", LJ, RANKS),
     # the event-driven engine, in events per second (issue 22's goal: 1e6
-    # dense): 900 elastic disks of the gas deck, dense and dilute (the
-    # dilute gas sampled less often, so that its loop is events, not
-    # samples), and the paper's settling run
+    # dense): 900 elastic disks of the gas deck, dense and dilute (one
+    # trajectory frame per tau, the dilute gas sampled less often: the loop
+    # times events, not the Python that writes frames and rows), and the
+    # paper's settling run
     ("gas", "edmd dense fluid (eta 0.65)", EDMD_DENSE, (1,)),
     ("gas", "edmd dilute gas (eta 0.05)", EDMD_DILUTE, (1,)),
     ("settle", "edmd settling, the paper's rule", {"engine": "edmd"}, (1,)),
