@@ -35,6 +35,11 @@ from analysis.results import plain
 from workflow import build, figures
 
 
+# what the paper tier should cost: its work in atom-steps, and its wall time
+# over loop core-seconds / cores (the scheduling's loss)
+PAPER_TIER_GOALS = {"atom_steps": 3e9, "wall_over_loop_per_core": 1.1}
+
+
 def runs_made(root: Path) -> set[Path]:
     return {p.parent for p in root.glob("*/*/done.json")}
 
@@ -105,7 +110,8 @@ def save(stem: Path, rows: list[dict]) -> None:
         rows = [r for r in json.loads(target.read_text())["tiers"] if r["tier"] not in timed] + rows
     rows = sorted(rows, key=lambda r: order.index(r["tier"]) if r["tier"] in order else len(order))
     tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
-    tmp.write_text(json.dumps(plain({"cores": os.cpu_count(), "tiers": rows}),
+    tmp.write_text(json.dumps(plain({"cores": os.cpu_count(), "tiers": rows,
+                                     "paper_tier_goals": PAPER_TIER_GOALS}),
                               indent=2, sort_keys=True) + "\n")
     os.replace(tmp, target)
 
