@@ -123,10 +123,20 @@ def test_inputs_module_declares_every_scene():
     assert set(inputs.OWN) <= set(own)
 
 
+def start_engine(cmd, cwd, env) -> subprocess.Popen:
+    """The engine at a lower priority than this test, its output discarded:
+    on a loaded machine the poll below still sees its checkpoints before it
+    finishes (a finished run has removed them), and no full pipe stalls it."""
+    return subprocess.Popen(["nice", "-n", "10"] + cmd, cwd=cwd, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
 def kill_after_checkpoint(proc, rundir, t_min: float) -> None:
     """SIGKILL the engine once its checkpoint has reached t >= t_min."""
     deadline = time.time() + 120
     while time.time() < deadline:
+        assert proc.poll() is None, \
+            f"the engine ended (status {proc.returncode}) before a checkpoint at t >= {t_min}"
         try:
             ck = checkpoint.read(rundir) if (rundir / "checkpoint.in").exists() else None
         except checkpoint.CheckpointError:
@@ -148,7 +158,7 @@ def test_killed_settle_resumes(tmp_path):
     checkpoint.prepare(tmp_path, signature)          # writes attempt.json
     cmd, env = runner.engine_command("edmd", 1, DECKS / "settle.in",
                                      {k: str(v) for k, v in variables.items()})
-    proc = subprocess.Popen(cmd, cwd=tmp_path, env=env, stdout=subprocess.PIPE, text=True)
+    proc = start_engine(cmd, tmp_path, env)
     kill_after_checkpoint(proc, tmp_path, 0.39)
     assert not (tmp_path / "done.json").exists()
     ck = checkpoint.prepare(tmp_path, signature)      # the runner's resume
@@ -188,7 +198,7 @@ def test_killed_hopper_resumes(tmp_path):
     checkpoint.prepare(run, signature)
     cmd, env = runner.engine_command("edmd", 1, DECKS / "hopper.in",
                                      {k: str(v) for k, v in variables.items()})
-    proc = subprocess.Popen(cmd, cwd=run, env=env, stdout=subprocess.PIPE, text=True)
+    proc = start_engine(cmd, run, env)
     kill_after_checkpoint(proc, run, 0.29)
     ck = checkpoint.prepare(run, signature)
     assert ck is not None
