@@ -206,9 +206,10 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
         ax.barh(yi, rate, height=0.8, color=f"C{scenes.index(r['scene'])}",
                 hatch="//" if r["np"] > 1 else None, edgecolor="k", lw=0.5)
         ax.text(rate, yi, f" {rate:.2g}", ha="left", va="center", fontsize=7)
+    bodies = {"chute": "spheres", "bench_lj": "atoms"}      # the rest: disks
     ax.set_yticks(y, [f"{r['label']}, {r['np']} rank{'s' if r['np'] > 1 else ''} "
-                      f"({r['atoms']} {'spheres' if r['scene'] == 'chute' else 'atoms' if r['scene'] == 'bench_lj' else 'disks'})"
-                      for r in rows], fontsize=7)
+                      f"({r['atoms']} {bodies.get(r['scene'], 'disks')})" for r in rows],
+                  fontsize=7)
     ax.invert_yaxis()
     goal = facts["speed_units"]["chute_lj_scaled"]
     ax.axvline(goal, color="k", ls="--", lw=0.8,
