@@ -85,9 +85,11 @@ def find_arch(pos: np.ndarray, radius: np.ndarray, D: float, hole_lo: float,
             while prev[chain[-1]] >= 0:
                 chain.append(prev[chain[-1]])
             chain = np.array(chain[::-1])
+            # from a left support to a right one, the chain crosses the
+            # hole; its feet may sit on the corners, centres at hole_lo and
+            # hole_hi (a packing's row beside the gap), so no test of its
+            # x range against the hole's edges
             xs = p[chain, 0]
-            if xs.min() > hole_lo or xs.max() < hole_hi:
-                return None  # not over the hole
             return Arch(idx[chain], float((xs[-1] - xs[0]) / D),
                         float((p[chain, 1] + r[chain]).max() / D))
         for n in neighbours[k]:

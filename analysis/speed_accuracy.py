@@ -371,6 +371,10 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: di
                 "contact_model_default": brief(reference),
                 "cheapest_within_tolerance": brief(cheapest),
                 "fewest_steps_within_tolerance": brief(by_steps),
+                # every accepted setting, [overlap_tol, steps_per_contact,
+                # cost_s_per_tau], for a deck that several cases share
+                "accepted": sorted([p["overlap_tol"], p["steps_per_contact"],
+                                    p["cost_s_per_tau"]] for p in good),
                 "cheapest_ignoring_the_guard": brief(min(beyond, key=cost) if beyond else None),
             }
             if kn_floor:
@@ -385,24 +389,40 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: di
 
 
 def deck_choices(defaults: dict, decks_of: dict) -> dict:
-    """Per deck, the setting its default must be: the cases that run it
-    (vibrate and vibrate_fast share decks/vibrate.in) each chose their
-    cheapest setting within the tolerance; the deck takes the stiffest
-    spring and the finest time step among them, so that no case gets less
-    than it asked. {deck: {overlap_tol, steps_per_contact, cases}}."""
-    out = {}
+    """Per deck, the setting its default must be. A deck run by one case
+    takes that case's cheapest setting within the tolerance. A deck run by
+    several (vibrate and vibrate_fast share decks/vibrate.in) takes the
+    setting that every one of its cases swept and accepted, the cheapest by
+    their summed cost; where they share none, the choice is None and the
+    reason says so (taking the stiffest spring of one case and the finest
+    step of another would give a setting that no case swept).
+    Beside it, whether the deck's default is accepted by every case.
+    {deck: {overlap_tol, steps_per_contact, cases, default,
+    default_accepted[, reason]}}."""
+    cases_of: dict = {}
     for case, entry in defaults.items():
         if " (" in case or case == "collision":
             continue        # another engine's row; the collision sets no deck
-        choice = entry.get("cheapest_within_tolerance")
-        if not choice:
-            continue
-        deck = decks_of[case]
-        mine = out.setdefault(deck, {"overlap_tol": choice["overlap_tol"],
-                                     "steps_per_contact": choice["steps_per_contact"],
-                                     "cases": []})
-        mine["overlap_tol"] = min(mine["overlap_tol"], choice["overlap_tol"])
-        mine["steps_per_contact"] = max(mine["steps_per_contact"],
-                                        choice["steps_per_contact"])
-        mine["cases"].append(case)
+        cases_of.setdefault(decks_of[case], []).append(case)
+    out = {}
+    for deck, cases in cases_of.items():
+        accepted = [{tuple(s[:2]): s[2] for s in defaults[c].get("accepted", [])}
+                    for c in cases]
+        common = set(accepted[0]).intersection(*accepted[1:])
+        mine = {"cases": cases, "overlap_tol": None, "steps_per_contact": None,
+                # the deck's own default, accepted by every case that runs it:
+                # at the 1% tolerance the sweep's errors are near its noise,
+                # and the cheapest accepted point moves between rebuilds
+                "default_accepted": all(defaults[c]["current_default_within"] for c in cases),
+                "default": defaults[cases[0]]["current_default"] and [
+                    defaults[cases[0]]["current_default"][k]
+                    for k in ("overlap_tol", "steps_per_contact")]}
+        if common:
+            tol, spc = min(common, key=lambda k: sum(a[k] for a in accepted))
+            mine |= {"overlap_tol": tol, "steps_per_contact": spc}
+        else:
+            mine["reason"] = ("no swept setting is within the tolerance for every case: "
+                              + "; ".join(f"{c} accepts {sorted(a) or 'none'}"
+                                          for c, a in zip(cases, accepted)))
+        out[deck] = mine
     return out

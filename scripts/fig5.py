@@ -93,6 +93,11 @@ def animate(run, band, path: Path, max_frames: int = 80) -> None:
         disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
         frame_axes(ax, run, f"t = {run.t[k]:.2f}, {run.out[k]} out")
 
+    # lay the frame out once: the axes do not move between frames, and
+    # constrained layout redone for each frame was most of the script's time
+    draw(ks[0])
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.gif")
     FuncAnimation(fig, draw, frames=ks).save(tmp, writer=PillowWriter(fps=10), dpi=70)
     os.replace(tmp, path)

@@ -66,6 +66,24 @@ def test_disks_resting_on_the_corner_are_supports():
     assert left[0] and right[1] and not left[1] and not right[0]
 
 
+def test_a_flat_row_over_a_hole_whose_corners_hold_its_feet_is_an_arch():
+    """A triangular packing with the two disks over a 3 D hole gone (the
+    Coulomb bed of fig 4 as it jammed): the bottom row's disks beside the
+    gap sit on the hole's corners, centres at x = hole_lo and hole_hi
+    (to round-off), and the row above bridges the gap: five disks, feet on
+    the corners."""
+    hole_lo, hole_hi = 0.5 - 1.5 * D, 0.5 + 1.5 * D
+    bottom = floor_row(hole_lo - 3 * D, hole_hi + 3 * D)
+    bottom = bottom[(bottom[:, 0] < hole_lo + 1e-9) | (bottom[:, 0] > hole_hi - 1e-9)]
+    second = floor_row(hole_lo - 2.5 * D, hole_hi + 2.5 * D)
+    second[:, 1] += np.sqrt(3) / 2 * D
+    pos = np.vstack([bottom, second]) + [1e-12, 0]     # feet a hair inside the hole
+    found = arches.find_arch(pos, np.full(len(pos), D / 2), D, hole_lo, hole_hi)
+    assert found is not None
+    assert found.size == 5
+    assert found.span_over_D == pytest.approx(3.0)
+
+
 def test_friction_jams_a_small_hole_and_the_arch_spans_it(shared_scene):
     """a = 3 D, mu = 0.5 (disks and walls): the flow stops within t = 1 with
     an arch over the hole. Frictionless, the same hole keeps flowing for as
@@ -82,7 +100,13 @@ def test_friction_jams_a_small_hole_and_the_arch_spans_it(shared_scene):
     arch = arches.find_arch(jam.traj.pos[-1][play], jam.traj.radius[-1][play], D,
                             jam.scene["hole_lo"], jam.scene["hole_hi"])
     assert arch is not None and arch.size >= 3
-    assert arch.span_over_D >= jam.a  # feet on either side of the hole
+    # feet on either side of the hole: each rests on the floor beside it or
+    # on its corner (a foot on a corner has its centre up to D/2 inside the
+    # hole's edge: a bed's row beside the gap puts it at the edge itself)
+    pos, radius = jam.traj.pos[-1][play], jam.traj.radius[-1][play]
+    left, right = arches.supports(pos, radius, D, jam.scene["hole_lo"], jam.scene["hole_hi"])
+    assert left[arch.members[0]] and right[arch.members[-1]]
+    assert arch.span_over_D >= jam.a - 1.0
     free = runs[0.0]
     assert int(free.result["ended"]) == 0  # ran to t_max without jamming
     assert len(free.exits) > 5 * len(jam.exits)

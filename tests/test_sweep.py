@@ -60,3 +60,60 @@ def test_the_bed_is_no_softer_than_the_hopper_that_reads_it():
     assert d["kn_floor"] == pytest.approx(1.0 / 0.0316**2)
     assert d["cheapest_within_tolerance"]["overlap_tol"] == 0.01
     assert d["cheapest_within_tolerance"]["steps_per_contact"] == 10
+
+
+def vibrated(scene, tol, spc, cost, err):
+    return point(scene, tol, spc, cost, {o: err for o in rule.HEADLINE[scene]})
+
+
+SHARED = dict(FACTS, decks={**FACTS["decks"], "vibrate_fast": "vibrate.in"})
+
+
+def test_a_shared_deck_takes_a_setting_every_case_accepted():
+    """vibrate and vibrate_fast run one deck: each accepts its own cheapest
+    setting and one in common; the deck takes the common one, not the
+    stiffest spring of one with the finest step of the other."""
+    pts = [vibrated("vibrate", 0.0316, 10, 6.0, 0.005),
+           vibrated("vibrate", 0.01, 20, 35.0, 0.002),
+           vibrated("vibrate", 0.1, 100, 18.0, 0.3),
+           vibrated("vibrate_fast", 0.1, 100, 40.0, 0.004),
+           vibrated("vibrate_fast", 0.01, 20, 80.0, 0.003),
+           vibrated("vibrate_fast", 0.0316, 10, 14.0, 0.3)]
+    d = rule.choose_defaults(pts, {}, 0.01, SHARED)
+    assert d["vibrate"]["cheapest_within_tolerance"]["overlap_tol"] == 0.0316
+    assert d["vibrate_fast"]["cheapest_within_tolerance"]["overlap_tol"] == 0.1
+    deck = rule.deck_choices(d, SHARED["decks"])["vibrate.in"]
+    assert (deck["overlap_tol"], deck["steps_per_contact"]) == (0.01, 20)
+    assert sorted(deck["cases"]) == ["vibrate", "vibrate_fast"]
+    # the deck's default (FACTS: 0.0316, tc/10) fails vibrate_fast
+    assert deck["default"] == [0.0316, 10] and not deck["default_accepted"]
+
+
+def test_a_shared_deck_without_a_common_setting_has_no_choice():
+    pts = [vibrated("vibrate", 0.0316, 10, 6.0, 0.005),
+           vibrated("vibrate", 0.1, 100, 18.0, 0.3),
+           vibrated("vibrate_fast", 0.1, 100, 40.0, 0.004),
+           vibrated("vibrate_fast", 0.0316, 10, 14.0, 0.3)]
+    deck = rule.deck_choices(rule.choose_defaults(pts, {}, 0.01, SHARED),
+                             SHARED["decks"])["vibrate.in"]
+    assert deck["overlap_tol"] is None and deck["steps_per_contact"] is None
+    assert "vibrate_fast accepts [(0.1, 100)]" in deck["reason"]
+
+
+def test_the_decks_carry_a_setting_the_rule_accepts():
+    """Each scene deck's spring and time step are accepted by `make
+    speed-accuracy`'s rule for every case that runs the deck, and the
+    sweep saw the decks as they are (figures/speed_accuracy.json,
+    deck_choices: a deck changed since would fail here until rebuilt)."""
+    import json
+    from pathlib import Path
+
+    from workflow import schema
+    choices = json.loads((Path(__file__).parents[1] / "figures" / "speed_accuracy.json")
+                         .read_text())["deck_choices"]
+    assert set(choices) == {"hopper.in", "settle.in", "silo.in", "vibrate.in"}
+    for deck, c in choices.items():
+        spec = schema.specs(deck.removesuffix(".in"))
+        assert [float(spec["overlap_tol"].default), float(spec["steps_per_contact"].default)] \
+            == c["default"], deck
+        assert c["default_accepted"], deck

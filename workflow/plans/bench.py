@@ -15,7 +15,7 @@ from workflow.figures import ALL_PINNED, Figure, Plan
 from workflow.plans import models
 
 RANKS = (1, 2)
-SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "steps_per_contact": 10}
+SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05}
 CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
 CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}

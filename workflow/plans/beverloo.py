@@ -8,7 +8,7 @@ import numpy as np
 from workflow.figures import Figure, Plan
 
 T_RUN = {5: 1.75, 7: 1.1, 10: 0.75, 14: 0.6, 20: 0.55, 30: 0.55}
-SILO = {"N": 20000, "width": 80, "steps_per_contact": 10}
+SILO = {"N": 20000, "width": 80}
 LATTICE_GAP = 0.01          # decks/silo.in's default: rows of disks 1.01 D apart
 
 
