@@ -68,8 +68,9 @@ def vibrate_numbers(d: Path) -> dict:
     n = traj.n_atoms
     # the paper's count of collisions, each of two disks: N rate / 2 per T
     t_count = count / (0.5 * n * rate) if rate > 0 else float("nan")
-    T_at = float(np.interp(t_count, s["t"], s["temperature"])) \
-        if t_count <= s["t"][-1] else float("nan")
+    # over the floor period centred there: at omega = 22 the temperature
+    # swings with the phase (analysis.vibration.over_a_period)
+    T_at = vibration.over_a_period(s["t"], s["temperature"], t_count, float(scene["omega"]))
     return {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
             f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
             f"t_count_{key}": (t_count, None)}

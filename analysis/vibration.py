@@ -54,6 +54,23 @@ def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
     return float(late.mean() / heights[0] - 1.0)
 
 
+def over_a_period(t: np.ndarray, values: np.ndarray, t0: float, omega: float) -> float:
+    """The mean of a time series over the floor period 2 pi / omega centred
+    on t0 [T]: a vibrated bed's temperature swings several-fold with the
+    floor's phase at omega = 22, so its value at one instant is the
+    phase's, not the bed's. Frames are taken
+    as samples; where the period holds fewer than two of them, the series
+    interpolated at t0. nan when t0 lies beyond the series."""
+    t, values = np.asarray(t, dtype=float), np.asarray(values, dtype=float)
+    if not t[0] <= t0 <= t[-1]:
+        return float("nan")
+    half = np.pi / omega
+    near = np.abs(t - t0) <= half
+    if near.sum() < 2:
+        return float(np.interp(t0, t, values))
+    return float(values[near].mean())
+
+
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:
     """Edges of horizontal slabs bin_D diameters thick from 0 up to (at
     least) height [L]."""

@@ -99,9 +99,11 @@ def main(stem: str, runs: dict, facts: dict) -> None:
               + ("jammed, the arch in red" if jammed and arch else
                  "jammed, no arch found" if jammed else "not jammed"))
     never = all(row["jammed"] == 0 for row in table.values())
+    n_runs = "/".join(sorted({str(row["n_seeds"]) for row in table.values()}))
     fig.suptitle("Arches above a small hole (paper fig 4), e = "
                  f"{small.model['e']:g}: "
-                 + ("the paper's rule alone never jammed; the arch needs Coulomb friction"
+                 + (f"the paper's rule jammed in none of its {n_runs} runs per hole; "
+                    "the arch shown is the Coulomb-friction variant's"
                     if never else "the paper's rule jams too"), fontsize=11)
     figio.save(fig, stem, {
         "rule": {"holes": table, "model": contact.model_name(small.model),

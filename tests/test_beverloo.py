@@ -289,7 +289,10 @@ def test_skipped_feeds_keep_every_disk(run_scene):
     below the floor; they are parked in rows (before, one row of them ran
     past the box and create_atoms silently dropped the rest), and every
     check and frame still holds every disk (beverloo.load checks it)."""
-    rundir = run_scene("silo", "lammps", N=1000, width=25, a=10, t_run=0.3, lid_gap=4)
+    # the scenario as found at tc/20 (at the deck's tc/10 this bed skipped
+    # no feed: the skips depend on how the bed dilates, not on the step)
+    rundir = run_scene("silo", "lammps", N=1000, width=25, a=10, t_run=0.3, lid_gap=4,
+                       steps_per_contact=20)
     run = beverloo.load(rundir)
     table = np.loadtxt(rundir / "silo.txt", ndmin=2)
     assert int(run.result["feed_skipped"]) > 0

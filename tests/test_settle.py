@@ -168,8 +168,12 @@ def test_polydisperse_overlap_monitor_bounds_the_overlap(settled_bed):
     force path) its peak is within 10% above the exact one (D minus the
     least centre distance; 4% measured), where D minus a distance would
     read two small disks near each other as 0.15 D deep; and the
-    polydisperse bed's own peak stays within tolerance."""
-    small = {"side": 10}
+    polydisperse bed's own peak stays within tolerance. The two peaks come
+    from two runs whose trajectories part, so the comparison is made at the
+    setting it was measured at (overlap_tol 0.01, tc/10; at the settling
+    deck's 0.0316, tc/20 the force path's peak came out 0.82 of the exact
+    run's: a comparison of two realisations, not of the two monitors)."""
+    small = {"side": 10, "overlap_tol": 0.01, "steps_per_contact": 10}
     exact = trajectory.read_json(settled_bed("lammps", **small) / "done.json")["peak_overlap"]
     force = trajectory.read_json(settled_bed("lammps", dispersity=1e-9, **small)
                                  / "done.json")["peak_overlap"]

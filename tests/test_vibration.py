@@ -295,3 +295,21 @@ def test_onset_bracket_is_the_last_bed_at_rest_and_the_first_fluid():
     assert np.isnan(none["first_fluid"]) and np.isnan(none["last_at_rest"])
     low = vibration.onset_bracket(gamma, [True] * 6)
     assert low["first_fluid"] == 0.8 and np.isnan(low["last_at_rest"])
+
+
+def test_a_value_over_a_floor_period_is_free_of_its_phase():
+    """T(t) = 3 (1 + 0.8 sin(omega t)), 40 frames a period: its value at
+    one instant ranges over 0.6-5.4 with the phase; over the period centred
+    on any instant it is 3 within the sampling's 2.5%; with frames further
+    apart than a period it is the interpolated value; beyond the series,
+    nan."""
+    omega = 22.0
+    period = 2 * np.pi / omega
+    t = np.arange(0.0, 2.0, period / 40)
+    T = 3.0 * (1.0 + 0.8 * np.sin(omega * t))
+    for t0 in (0.5, 0.61, 0.77, 1.3):
+        assert vibration.over_a_period(t, T, t0, omega) == pytest.approx(3.0, rel=0.025)
+    coarse = t[::80]
+    assert vibration.over_a_period(coarse, T[::80], 0.5, omega) \
+        == pytest.approx(np.interp(0.5, coarse, T[::80]))
+    assert np.isnan(vibration.over_a_period(t, T, 2.5, omega))
