@@ -93,7 +93,9 @@ def scene_title(scene: str, d: dict, tolerance: float) -> str:
     cur = d.get("current_default")
     if cur and scene != "collision":   # the collision sets the guard; no deck runs it
         text += (f"; deck (star): {cur['overlap_tol']:g}, dt/tc {cur['dt_over_tc']:.3g}"
-                 + ("" if d.get("current_default_is_the_choice") else " (NOT the choice)"))
+                 + ("" if d.get("current_default_is_the_choice")
+                    else " (accepted, not the cheapest)" if d.get("current_default_within")
+                    else " (NOT accepted)"))
     return text
 
 
