@@ -34,6 +34,15 @@ def density_field(pos: np.ndarray, D: float, width: float, height: float,
     return x, y, n / close_packing_density(D)
 
 
+def surface_of(y: np.ndarray, n: np.ndarray, level: float = 0.5) -> np.ndarray:
+    """h of every column of a density field (y: the rows' heights [L], n:
+    (columns, rows) in n_c): the highest row where n reaches `level` [L];
+    0 where no row of the column does."""
+    dense = n >= level
+    top = np.where(dense.any(axis=1), len(y) - 1 - np.argmax(dense[:, ::-1], axis=1), -1)
+    return np.where(top >= 0, y[np.clip(top, 0, None)], 0.0)
+
+
 def free_surface(pos: np.ndarray, D: float, width: float, height: float,
                  level: float = 0.5, smoothing: float = 1.0, cell: float = 0.25):
     """(x, h): the free surface of every column [L]; 0 where a column is
@@ -41,12 +50,9 @@ def free_surface(pos: np.ndarray, D: float, width: float, height: float,
     # rows more than 6 kernel widths above the highest disk hold at most
     # N exp(-18) / (2 pi s^2 n_c) ~ 2e-9 N n_c, far below any level: the
     # field is computed below them only (the same grid's lower rows)
-    top = pos[:, 1].max() + 6.0 * smoothing * D if len(pos) else height
-    x, y, n = density_field(pos, D, width, min(height, top), smoothing, cell)
-    dense = n >= level
-    top = np.where(dense.any(axis=1), len(y) - 1 - np.argmax(dense[:, ::-1], axis=1), -1)
-    h = np.where(top >= 0, y[np.clip(top, 0, None)], 0.0)
-    return x, h
+    y_top = pos[:, 1].max() + 6.0 * smoothing * D if len(pos) else height
+    x, y, n = density_field(pos, D, width, min(height, y_top), smoothing, cell)
+    return x, surface_of(y, n, level)
 
 
 @dataclass(frozen=True)

@@ -117,9 +117,7 @@ def test_the_surface_is_that_of_the_whole_grid():
     D, width, height = 0.025, 1.0, 2.0
     pos = np.vstack([rng.random((800, 2)) * [width, 0.4], [[0.5, 1.2]]])
     x_all, y_all, n = surface.density_field(pos, D, width, height)
-    dense = n >= 0.5
-    top = np.where(dense.any(axis=1), len(y_all) - 1 - np.argmax(dense[:, ::-1], axis=1), -1)
-    h_all = np.where(top >= 0, y_all[np.clip(top, 0, None)], 0.0)
+    h_all = surface.surface_of(y_all, n)
     x, h = surface.free_surface(pos, D, width, height)
     assert np.array_equal(x, x_all) and np.array_equal(h, h_all)
     assert 0.3 < np.median(h) < 0.45

@@ -1,8 +1,12 @@
 """The speed-accuracy rule's choice of each scene's setting
 (analysis/speed_accuracy.py: choose_defaults, on made-up points)."""
+import json
+from pathlib import Path
+
 import pytest
 
 from analysis import speed_accuracy as rule
+from workflow import schema
 
 FACTS = {"max_dt_over_tc": 0.1, "reference": (0.01, 20),
          "scene_defaults": {s: (0.0316, 10) for s in rule.OBSERVABLES},
@@ -105,10 +109,6 @@ def test_the_decks_carry_a_setting_the_rule_accepts():
     speed-accuracy`'s rule for every case that runs the deck, and the
     sweep saw the decks as they are (figures/speed_accuracy.json,
     deck_choices: a deck changed since would fail here until rebuilt)."""
-    import json
-    from pathlib import Path
-
-    from workflow import schema
     choices = json.loads((Path(__file__).parents[1] / "figures" / "speed_accuracy.json")
                          .read_text())["deck_choices"]
     assert set(choices) == {"hopper.in", "settle.in", "silo.in", "vibrate.in"}
