@@ -141,3 +141,19 @@ def wall_seconds(members_by_kind: dict[str, list[Path]]) -> dict:
                                          for d in dirs])
             for kind, dirs in members_by_kind.items()}
 
+
+
+def contact_settings(members_by_kind: dict[str, list[Path]]) -> dict:
+    """{scene kind: [{overlap_tol, dt_over_tc}, ...]}: the soft contact
+    settings its runs used (CONTACT MODEL lines; each distinct one once),
+    so that a page can say which deck settings its numbers are of."""
+    out = {}
+    for kind, dirs in members_by_kind.items():
+        seen = []
+        for d in dirs:
+            model = trajectory.read_printed(d, "CONTACT MODEL")
+            row = {"overlap_tol": model["overlap_tol"], "dt_over_tc": model["dt_over_tc"]}
+            if row not in seen:
+                seen.append(row)
+        out[kind] = seen
+    return out

@@ -14,24 +14,59 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .structure import close_packing_density
+
+
+# the kernel is cut at KERNEL_REACH widths, where it has fallen to
+# exp(-KERNEL_REACH^2 / 2) ~ 1e-14 of its peak: a disk smears onto the
+# (2 KERNEL_REACH / cell + 1)^2 cells around it instead of the whole grid
+KERNEL_REACH = 8.0
+
+
+@njit(cache=True)
+def _smear(px, py, x0, dx, nx, y0, dy, ny, s, reach):
+    """sum over disks of exp(-r^2 / 2 s^2) on the grid x0 + i dx, y0 + j dy,
+    each disk mirrored at y = 0, cut at `reach` [L]."""
+    n = np.zeros((nx, ny))
+    for k in range(len(px)):
+        i_lo = max(0, int(np.ceil((px[k] - reach - x0) / dx)))
+        i_hi = min(nx - 1, int(np.floor((px[k] + reach - x0) / dx)))
+        # the mirror image at -y reaches no higher than |y| + reach
+        j_lo = max(0, int(np.ceil((py[k] - reach - y0) / dy)))
+        j_hi = min(ny - 1, int(np.floor((abs(py[k]) + reach - y0) / dy)))
+        if i_hi < i_lo or j_hi < j_lo:
+            continue
+        gx = np.empty(i_hi - i_lo + 1)
+        for i in range(i_lo, i_hi + 1):
+            gx[i - i_lo] = np.exp(-0.5 * ((x0 + i * dx - px[k]) / s) ** 2)
+        gy = np.empty(j_hi - j_lo + 1)
+        for j in range(j_lo, j_hi + 1):
+            y = y0 + j * dy
+            gy[j - j_lo] = (np.exp(-0.5 * ((y - py[k]) / s) ** 2)
+                            + np.exp(-0.5 * ((y + py[k]) / s) ** 2))
+        for i in range(i_hi - i_lo + 1):
+            for j in range(j_hi - j_lo + 1):
+                n[i_lo + i, j_lo + j] += gx[i] * gy[j]
+    return n
 
 
 def density_field(pos: np.ndarray, D: float, width: float, height: float,
                   smoothing: float = 1.0, cell: float = 0.25):
     """(x, y, n / n_c) on a grid of cells of `cell` D over [0, width] x
-    [0, height]; n_c = 2 / (sqrt(3) D^2)."""
+    [0, height]; n_c = 2 / (sqrt(3) D^2). Each disk is a Gaussian of width
+    `smoothing` D, mirrored at y = 0 (the floor), cut at KERNEL_REACH
+    widths."""
     if len(pos) == 0:
         raise ValueError("no disks: there is no bed")
-    s = smoothing * D
-    x = np.arange(0.5 * cell * D, width, cell * D)
-    y = np.arange(0.5 * cell * D, height, cell * D)
-    gx = np.exp(-0.5 * ((x[:, None] - pos[None, :, 0]) / s) ** 2)
-    gy = (np.exp(-0.5 * ((y[:, None] - pos[None, :, 1]) / s) ** 2)
-          + np.exp(-0.5 * ((y[:, None] + pos[None, :, 1]) / s) ** 2))
-    n = gx @ gy.T / (2 * np.pi * s**2)
-    return x, y, n / close_packing_density(D)
+    s, step = smoothing * D, cell * D
+    x = np.arange(0.5 * step, width, step)
+    y = np.arange(0.5 * step, height, step)
+    pos = np.ascontiguousarray(pos, dtype=float)
+    n = _smear(pos[:, 0], pos[:, 1], 0.5 * step, step, len(x), 0.5 * step, step, len(y),
+               s, KERNEL_REACH * s)
+    return x, y, n / (2 * np.pi * s**2) / close_packing_density(D)
 
 
 def surface_of(y: np.ndarray, n: np.ndarray, level: float = 0.5) -> np.ndarray:

@@ -2,18 +2,18 @@
 
 Every deck writes ``traj.dump`` (LAMMPS text dump: id type x y z vx vy vz
 radius, sorted by id) in its run directory, and the runner writes
-``done.json`` when the run has finished. Dumps are read with MDAnalysis's
-LAMMPSDUMP reader, without unit conversion: the decks use reduced units
+``done.json`` when the run has finished. Dumps are read whole, in double
+precision and without unit conversion: the decks use reduced units
 (lengths in box sides L, times in L*sqrt(m/kT)).
 """
 from __future__ import annotations
 
 import json
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 
 class DataError(Exception):
@@ -47,74 +47,161 @@ class Trajectory:
         return len(self.ids)
 
 
-def _scan_headers(path: Path) -> tuple[int, np.ndarray]:
-    """(atoms per frame, (F, 2) lower box bounds in x and y) of a dump.
+# the columns decks/*/dump.in write, of which a Trajectory keeps these
+DUMP_COLUMNS = ("id", "type", "x", "y", "vx", "vy", "radius")
 
-    MDAnalysis indexes a dump by its line count and would fail, or silently
-    misread, on a frame cut off by a killed run; this reads the headers and
-    checks the line count. It also keeps the box's lower bounds, which
-    MDAnalysis subtracts from every position.
-    """
-    frames, natoms, lines, lower = 0, None, 0, []
-    with open(path) as fh:
-        for line in fh:
-            lines += 1
-            if line.startswith("ITEM: BOX BOUNDS"):
-                lower.append([float(next(fh).split()[0]),
-                              float(next(fh).split()[0])])
-                lines += 2
-            elif line.startswith("ITEM: NUMBER OF ATOMS"):
-                n = int(next(fh))
-                lines += 1
-                if natoms is None:
-                    natoms = n
-                elif n != natoms:
-                    raise DataError(
-                        f"{path}: frame {frames} has {n} atoms, the first "
-                        f"had {natoms}; every frame must hold every disk")
-                frames += 1
-    if natoms is None:
+
+def _frames(path: Path, lines: list[bytes]) -> tuple[int, int]:
+    """(atoms per frame, frames) of a dump's lines, every frame checked to
+    hold the same atoms and to be whole: a killed run's last frame is cut
+    off, and reading it would misplace every later number."""
+    if not lines or lines == [b""]:
         raise DataError(f"{path}: empty trajectory (no frame)")
+    try:
+        natoms = int(lines[3])
+    except (IndexError, ValueError):
+        raise DataError(f"{path}: not a LAMMPS dump (no atom count in line 4)") from None
     per_frame = 9 + natoms
-    if lines != frames * per_frame or len(lower) != frames:
+    n_lines = len(lines) - (lines[-1] == b"")
+    frames = -(-n_lines // per_frame)
+    for k in range(frames):
+        head = k * per_frame
+        if head + 3 < n_lines and lines[head + 2].startswith(b"ITEM: NUMBER OF ATOMS") \
+                and int(lines[head + 3]) != natoms:
+            raise DataError(f"{path}: frame {k} has {int(lines[head + 3])} atoms, the first "
+                            f"had {natoms}; every frame must hold every disk")
+    if n_lines != frames * per_frame:
         raise DataError(
-            f"{path}: truncated trajectory: {lines} lines for {frames} "
+            f"{path}: truncated trajectory: {n_lines} lines for {frames} "
             f"frames of {natoms} atoms (expected {frames * per_frame})")
-    return natoms, np.array(lower)
+    return natoms, frames
+
+
+@njit(cache=True)
+def _is_space(byte) -> bool:
+    return byte == 32 or byte == 9 or byte == 13 or byte == 10
+
+
+@njit(cache=True)
+def _parse_atoms(buf, ncols, out, hard):
+    """The atom lines' numbers of every frame of a dump's bytes `buf` into
+    out (frames, atoms, ncols), each frame's 9 header lines skipped.
+    Decimal numbers as the decks write them (%.12g: a mantissa, then an
+    exponent). A mantissa of at most 15 digits and a power of ten up to
+    1e22 are exact in doubles, so their product or ratio is the correctly
+    rounded value, as strtod's; any other number is left to the caller,
+    its flat index into out and its first byte in a row of `hard` (as many
+    as it holds). Returns (the index of a byte that is not part of such a
+    number, or -1 when all were read; how many numbers were left)."""
+    flat = out.reshape(-1)
+    p, n, n_hard, k = 0, len(buf), 0, 0
+    for f in range(out.shape[0]):
+        skipped = 0
+        while skipped < 9 and p < n:
+            skipped += buf[p] == 10
+            p += 1
+        for _ in range(out.shape[1] * ncols):
+            while p < n and _is_space(buf[p]):
+                p += 1
+            start = p
+            sign = 1.0
+            if p < n and (buf[p] == 45 or buf[p] == 43):
+                sign = -1.0 if buf[p] == 45 else 1.0
+                p += 1
+            mant, digits, exp10, seen = 0, 0, 0, False
+            while p < n and 48 <= buf[p] <= 57:
+                if digits < 18:
+                    mant = mant * 10 + (buf[p] - 48)
+                    digits += mant > 0
+                else:
+                    exp10 += 1
+                seen = True
+                p += 1
+            if p < n and buf[p] == 46:
+                p += 1
+                while p < n and 48 <= buf[p] <= 57:
+                    if digits < 18:
+                        mant = mant * 10 + (buf[p] - 48)
+                        digits += mant > 0
+                        exp10 -= 1
+                    seen = True
+                    p += 1
+            if not seen:
+                return start, n_hard
+            if p < n and (buf[p] == 101 or buf[p] == 69):
+                p += 1
+                esign = 1
+                if p < n and (buf[p] == 45 or buf[p] == 43):
+                    esign = -1 if buf[p] == 45 else 1
+                    p += 1
+                e, eseen = 0, False
+                while p < n and 48 <= buf[p] <= 57:
+                    e = e * 10 + (buf[p] - 48)
+                    eseen = True
+                    p += 1
+                if not eseen:
+                    return start, n_hard
+                exp10 += esign * e
+            if p < n and not _is_space(buf[p]):
+                return start, n_hard
+            if digits <= 15 and 0 <= exp10 <= 22:
+                flat[k] = sign * (mant * 10.0 ** exp10)
+            elif digits <= 15 and -22 <= exp10 < 0:
+                flat[k] = sign * (mant / 10.0 ** (-exp10))
+            else:
+                if n_hard < hard.shape[0]:
+                    hard[n_hard, 0] = k
+                    hard[n_hard, 1] = start
+                n_hard += 1
+            k += 1
+        while p < n and buf[p] != 10:
+            if not _is_space(buf[p]):
+                return p, n_hard
+            p += 1
+        p += 1
+    return -1, n_hard
 
 
 def read_dump(path: str | Path) -> Trajectory:
-    """Read a whole dump written by decks/*/dump.in into memory."""
-    import MDAnalysis as mda
-
+    """Read a whole dump written by decks/*/dump.in into memory, in double
+    precision, positions in box coordinates."""
     path = Path(path)
     if not path.is_file():
         raise DataError(f"{path}: missing trajectory file")
-    _, lower = _scan_headers(path)
-    n_frames = len(lower)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # MDAnalysis guesses masses etc.
-        universe = mda.Universe(str(path), topology_format="LAMMPSDUMP",
-                                format="LAMMPSDUMP", convert_units=False, dt=1.0,
-                                additional_columns=["radius", "type"])
-    traj = universe.trajectory
-    if len(traj) != n_frames:
-        raise DataError(f"{path}: MDAnalysis sees {len(traj)} frames, "
-                              f"the file holds {n_frames}")
-    steps = np.empty(n_frames, dtype=np.int64)
-    n = universe.atoms.n_atoms
-    pos = np.empty((n_frames, n, 2))
-    vel = np.empty((n_frames, n, 2))
-    radius = np.empty((n_frames, n))
-    types = np.empty((n_frames, n), dtype=np.int64)
-    for k, ts in enumerate(traj):
-        steps[k] = ts.data["step"]
-        pos[k] = ts.positions[:, :2] + lower[k]
-        vel[k] = ts.velocities[:, :2]
-        radius[k] = ts.data["radius"]
-        types[k] = ts.data["type"]
-    ids = np.asarray(universe.atoms.ids, dtype=np.int64)
-    return Trajectory(path, steps, ids, pos, vel, radius, types)
+    raw = path.read_bytes()
+    lines = raw.split(b"\n")
+    natoms, n_frames = _frames(path, lines)
+    per_frame = 9 + natoms
+    columns = lines[8].decode().split()[2:]
+    missing = [c for c in DUMP_COLUMNS if c not in columns]
+    if missing or any(not lines[k * per_frame].startswith(b"ITEM: TIMESTEP")
+                      or lines[k * per_frame + 8].decode().split()[2:] != columns
+                      for k in range(n_frames)):
+        raise DataError(f"{path}: not a dump of decks/*/dump.in (every frame's columns "
+                        f"must be the first's, with {', '.join(DUMP_COLUMNS)})")
+    data = np.empty((n_frames, natoms, len(columns)))
+    buf = np.frombuffer(raw, dtype=np.uint8)
+    hard = np.empty((1024, 2), dtype=np.int64)
+    bad, n_hard = _parse_atoms(buf, len(columns), data, hard)
+    if n_hard > len(hard):
+        hard = np.empty((n_hard, 2), dtype=np.int64)
+        bad, n_hard = _parse_atoms(buf, len(columns), data, hard)
+    if bad >= 0:
+        start = raw.rfind(b"\n", 0, bad) + 1
+        text = raw[start:bad + 20].decode(errors="replace")
+        raise DataError(f"{path}: line {raw[:bad].count(10) + 1}: "
+                        f"not {len(columns)} numbers ({text!r})")
+    flat = data.reshape(-1)
+    for k, start in hard[:n_hard]:
+        flat[k] = float(raw[start:start + 40].split()[0])
+    col = {name: data[:, :, columns.index(name)] for name in DUMP_COLUMNS}
+    ids = col["id"][0].astype(np.int64)
+    if np.any(col["id"] != ids):
+        raise DataError(f"{path}: frames list the disks in different orders (dump_modify sort id)")
+    steps = np.array([int(lines[k * per_frame + 1]) for k in range(n_frames)], dtype=np.int64)
+    return Trajectory(path, steps, ids, np.stack([col["x"], col["y"]], axis=-1),
+                      np.stack([col["vx"], col["vy"]], axis=-1), col["radius"],
+                      col["type"].astype(np.int64))
 
 
 def read_json(path: Path) -> dict:

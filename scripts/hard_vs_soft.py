@@ -144,15 +144,21 @@ def draw_tc(ax, tc: dict, soft: dict, t_c_default: float) -> None:
     ax.legend(fontsize=6.5)
 
 
+def scene_kinds(members: list) -> dict:
+    """{scene kind (settle, hole, vibrate): [run directories]} of one
+    engine's scene runs."""
+    by_kind: dict = {}
+    for rest, d in members:
+        by_kind.setdefault(rest.split("/")[2], []).append(d)
+    return by_kind
+
+
 def costs(groups: dict) -> dict:
     """{scene kind: {engine: mean_interval of the runs' wall seconds}} of the
     paper's scenes (one core each)."""
     out: dict = {}
     for engine, members in groups.get("scenes", {}).items():
-        by_kind: dict = {}
-        for rest, d in members:
-            by_kind.setdefault(rest.split("/")[2], []).append(d)
-        for kind, walls in hard_vs_soft.wall_seconds(by_kind).items():
+        for kind, walls in hard_vs_soft.wall_seconds(scene_kinds(members)).items():
             out.setdefault(kind, {})[engine] = walls
     return out
 
@@ -219,6 +225,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         "tc": {"series": tc, "t_c_default": facts["t_c_default"], "collapse_at_t_c_0": collapse},
         "eos": {"table": eos, "soft_over_hard_minus_1": deficits},
         "wall_seconds_per_run": cost,
+        "contact_settings": {e: hard_vs_soft.contact_settings(scene_kinds(m))
+                             for e, m in groups.get("scenes", {}).items() if e != hard},
         "engines": figio.engines(records)})
 
 

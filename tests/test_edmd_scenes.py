@@ -166,5 +166,5 @@ def test_collision_scene_frames(tmp_path):
     for i in range(4):
         rb = traj.vel[0, i] - traj.vel[0, 4 + i]
         ra = traj.vel[-1, i] - traj.vel[-1, 4 + i]
-        # (MDAnalysis reads dumps in single precision)
-        assert ra @ n == pytest.approx(-0.9 * (rb @ n), rel=1e-6)
+        # (the dump holds 12 significant digits)
+        assert ra @ n == pytest.approx(-0.9 * (rb @ n), rel=1e-9)

@@ -15,6 +15,7 @@ import pytest
 
 from analysis import contact, settling, structure, trajectory
 from conftest import run_notebook
+from workflow import schema
 
 
 
@@ -164,20 +165,31 @@ def test_polydisperse_overlap_monitor_bounds_the_overlap(settled_bed):
     """LAMMPS has no radii per pair in a reduction, so with dispersity > 0 the
     monitor reads the largest normal contact force over kn
     (decks/lammps/overlap_pairs.in), which bounds the overlap from above by
-    the dashpot's share: on disks of one diameter (dispersity 1e-9, the
-    force path) its peak is within 10% above the exact one (D minus the
-    least centre distance; 4% measured), where D minus a distance would
-    read two small disks near each other as 0.15 D deep; and the
-    polydisperse bed's own peak stays within tolerance. The two peaks come
-    from two runs whose trajectories part, so the comparison is made at the
-    setting it was measured at (overlap_tol 0.01, tc/10; at the settling
-    deck's 0.0316, tc/20 the force path's peak came out 0.82 of the exact
-    run's: a comparison of two realisations, not of the two monitors)."""
-    small = {"side": 10, "overlap_tol": 0.01, "steps_per_contact": 10}
-    exact = trajectory.read_json(settled_bed("lammps", **small) / "done.json")["peak_overlap"]
-    force = trajectory.read_json(settled_bed("lammps", dispersity=1e-9, **small)
-                                 / "done.json")["peak_overlap"]
-    assert 1.0 <= force["disk_disk_over_D"] / exact["disk_disk_over_D"] < 1.1
+    the dashpot's share, where D minus a distance would read two small
+    disks near each other as 0.15 D deep. Both paths in one run of disks of
+    one diameter (overlap_force_check 1, at the settling deck's own
+    setting), sampled at the same steps: the force path's peak is within
+    10% above the exact one (D minus the least centre distance; 0.8%
+    measured) and not below it by more than 0.1% (a sample may catch the
+    deepest pair receding, its dashpot then pulling); the check's extra
+    column leaves the trajectory as it was; and the polydisperse bed's own
+    peak stays within tolerance."""
+    plain = settled_bed("lammps", side=10)
+    checked = settled_bed("lammps", side=10, overlap_force_check=1)
+    table = settling.read_columns(checked / "overlap.txt", 4)
+    np.testing.assert_array_equal(table[:, :3], settling.read_columns(plain / "overlap.txt", 3))
+    exact, force = table[:, 1].max(), table[:, 3].max()
+    assert exact > 0
+    assert 0.999 <= force / exact < 1.1
     poly = trajectory.read_json(settled_bed("lammps", dispersity=0.15, dispersity_seed=7,
-                                            **small) / "done.json")["peak_overlap"]
+                                            side=10) / "done.json")["peak_overlap"]
     assert not poly["breach"] and poly["disk_disk_over_D"] < poly["overlap_tol"]
+
+
+@pytest.mark.parametrize("inputs,message", [
+    ({"overlap_force_check": 1, "engine": "liggghts"}, "overlap_force_check = 1 is LAMMPS only"),
+    ({"overlap_force_check": 1, "dispersity": 0.15, "side": 10}, "needs disks of one diameter"),
+])
+def test_the_force_path_check_is_refused_where_it_has_nothing_to_check(inputs, message):
+    with pytest.raises(schema.ParameterError, match=message):
+        schema.Run.make("settle", inputs)

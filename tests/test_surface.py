@@ -121,3 +121,22 @@ def test_the_surface_is_that_of_the_whole_grid():
     x, h = surface.free_surface(pos, D, width, height)
     assert np.array_equal(x, x_all) and np.array_equal(h, h_all)
     assert 0.3 < np.median(h) < 0.45
+
+
+def test_the_cut_kernel_is_the_whole_gaussian_sum():
+    """density_field smears each disk onto the cells within KERNEL_REACH
+    kernel widths only: the field equals the sum of whole Gaussians (each
+    disk and its mirror image under the floor, normalised, in n_c) to
+    1e-12 n_c, for disks near the floor, the walls and outside the box."""
+    rng = np.random.default_rng(11)
+    D, width, height, s = 0.025, 1.0, 0.6, 0.025
+    pos = np.vstack([rng.random((300, 2)) * [width, 0.5], [[0.001, -0.005], [1.01, 0.3]]])
+    x, y, n = surface.density_field(pos, D, width, height)
+    gauss = (np.exp(-0.5 * ((x[:, None, None] - pos[:, 0]) ** 2
+                            + (y[None, :, None] - pos[:, 1]) ** 2) / s**2)
+             + np.exp(-0.5 * ((x[:, None, None] - pos[:, 0]) ** 2
+                              + (y[None, :, None] + pos[:, 1]) ** 2) / s**2))
+    whole = gauss.sum(axis=2) / (2 * np.pi * s**2) / structure.close_packing_density(D)
+    assert n.shape == (len(x), len(y)) == (160, 96)
+    np.testing.assert_allclose(n, whole, rtol=0, atol=1e-12)
+    assert n.max() > 0.5

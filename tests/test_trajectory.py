@@ -58,3 +58,55 @@ def test_printed_parameters(collision_run):
     assert model["e"] == 0.95 and model["dt"] > 0
     with pytest.raises(trajectory.DataError, match="no NO SUCH line"):
         trajectory.read_printed(collision_run, "NO SUCH")
+
+
+def write_dump(path, frames, columns="id type x y z vx vy vz radius"):
+    """A dump of `frames` (lists of atom rows, each a list of the numbers'
+    texts) in the layout of decks/*/dump.in."""
+    out = []
+    for step, rows in enumerate(frames):
+        out += ["ITEM: TIMESTEP", str(10 * step), "ITEM: NUMBER OF ATOMS", str(len(rows)),
+                "ITEM: BOX BOUNDS ff ff pp", "0 1", "0 1", "-0.5 0.5", f"ITEM: ATOMS {columns}"]
+        out += [" ".join(row) for row in rows]
+    path.write_text("\n".join(out) + "\n")
+
+
+# numbers the fast path reads (%.12g) and those it leaves to float():
+# more than 15 digits, powers of ten beyond 1e22 either way, signs, zeros
+NUMBERS = ["0.0645898242823", "-2.16556052181", "7.26366129298e-13", "-6.00280867463e-15",
+           "1e+20", "-1e-300", "0.1000000000000000055511151231257827", "123456789012345678901",
+           "+3", "-0", "5e-324", "2.5E-05", "0", "4.9406564584124654e-324"]
+
+
+def test_every_number_is_read_as_strtod_reads_it(tmp_path):
+    rows = [[str(i + 1), "1", NUMBERS[i], NUMBERS[-1 - i], "0", NUMBERS[(i + 3) % len(NUMBERS)],
+             NUMBERS[(i + 5) % len(NUMBERS)], "0", "0.015"] for i in range(len(NUMBERS))]
+    write_dump(tmp_path / "traj.dump", [rows, rows[::1]])
+    traj = trajectory.read_dump(tmp_path / "traj.dump")
+    want = np.array([[float(r[2]), float(r[3]), float(r[5]), float(r[6])] for r in rows])
+    got = np.concatenate([traj.pos[1], traj.vel[1]], axis=1)
+    assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
+    assert np.array_equal(traj.steps, [0, 10]) and np.array_equal(traj.ids, np.arange(1, 15))
+
+
+@pytest.mark.parametrize("text,message", [
+    ("0.5x", "line 12: not 9 numbers"), ("nan", "line 12: not 9 numbers"),
+    ("1e", "line 12: not 9 numbers"), ("-", "line 12: not 9 numbers")])
+def test_a_malformed_number_is_refused_with_its_line(tmp_path, text, message):
+    rows = [[str(i + 1), "1", "0.1", "0.2", "0", "0", "0", "0", "0.015"] for i in range(3)]
+    bad = [row[:] for row in rows]
+    bad[2][3] = text
+    write_dump(tmp_path / "traj.dump", [bad])
+    with pytest.raises(trajectory.DataError, match=message):
+        trajectory.read_dump(tmp_path / "traj.dump")
+
+
+def test_a_dump_whose_frames_differ_in_order_or_columns_is_refused(tmp_path):
+    rows = [[str(i + 1), "1", "0.1", "0.2", "0", "0", "0", "0", "0.015"] for i in range(3)]
+    write_dump(tmp_path / "traj.dump", [rows, rows[::-1]])
+    with pytest.raises(trajectory.DataError, match="different orders"):
+        trajectory.read_dump(tmp_path / "traj.dump")
+    write_dump(tmp_path / "traj.dump", [[row[:8] for row in rows]],
+               columns="id type x y z vx vy vz")
+    with pytest.raises(trajectory.DataError, match="with id, type, x, y, vx, vy, radius"):
+        trajectory.read_dump(tmp_path / "traj.dump")
