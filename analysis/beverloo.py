@@ -436,7 +436,7 @@ def bulk_number_density(run: SiloRun, t0: float) -> float:
     """Number density [1/L^2] of the bed between 40% and 70% of its height,
     in the middle half of the silo's width, over the frames after t0."""
     from .trajectory import read_dump
-    traj = read_dump(run.path / "traj.dump")
+    traj = read_dump(run.path / "traj.dump", same_disks=False)
     D, L, top = run.model["D"], run.scene["L"], run.scene["y_top"]
     R = 0.5 * D
     t = traj.steps * run.model["dt"]

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 
 class DataError(Exception):
@@ -25,14 +24,16 @@ class DataError(Exception):
 class Trajectory:
     """Disk positions and velocities of every frame, in id order.
 
-    steps: (F,) time-step numbers; ids: (N,) atom ids;
-    pos, vel: (F, N, 2) x and y [L], [L/T];
-    radius: (F, N) [L]; types: (F, N) atom types.
+    steps: (F,) time-step numbers; ids: (N,) atom ids of the first frame;
+    frame_ids: (F, N) those of every frame (the same row each, unless the
+    scene creates disks: the silo's feed); pos, vel: (F, N, 2) x and y
+    [L], [L/T]; radius: (F, N) [L]; types: (F, N) atom types.
     """
 
     path: Path
     steps: np.ndarray
     ids: np.ndarray
+    frame_ids: np.ndarray
     pos: np.ndarray
     vel: np.ndarray
     radius: np.ndarray
@@ -77,94 +78,12 @@ def _frames(path: Path, lines: list[bytes]) -> tuple[int, int]:
     return natoms, frames
 
 
-@njit(cache=True)
-def _is_space(byte) -> bool:
-    return byte == 32 or byte == 9 or byte == 13 or byte == 10
-
-
-@njit(cache=True)
-def _parse_atoms(buf, ncols, out, hard):
-    """The atom lines' numbers of every frame of a dump's bytes `buf` into
-    out (frames, atoms, ncols), each frame's 9 header lines skipped.
-    Decimal numbers as the decks write them (%.12g: a mantissa, then an
-    exponent). A mantissa of at most 15 digits and a power of ten up to
-    1e22 are exact in doubles, so their product or ratio is the correctly
-    rounded value, as strtod's; any other number is left to the caller,
-    its flat index into out and its first byte in a row of `hard` (as many
-    as it holds). Returns (the index of a byte that is not part of such a
-    number, or -1 when all were read; how many numbers were left)."""
-    flat = out.reshape(-1)
-    p, n, n_hard, k = 0, len(buf), 0, 0
-    for f in range(out.shape[0]):
-        skipped = 0
-        while skipped < 9 and p < n:
-            skipped += buf[p] == 10
-            p += 1
-        for _ in range(out.shape[1] * ncols):
-            while p < n and _is_space(buf[p]):
-                p += 1
-            start = p
-            sign = 1.0
-            if p < n and (buf[p] == 45 or buf[p] == 43):
-                sign = -1.0 if buf[p] == 45 else 1.0
-                p += 1
-            mant, digits, exp10, seen = 0, 0, 0, False
-            while p < n and 48 <= buf[p] <= 57:
-                if digits < 18:
-                    mant = mant * 10 + (buf[p] - 48)
-                    digits += mant > 0
-                else:
-                    exp10 += 1
-                seen = True
-                p += 1
-            if p < n and buf[p] == 46:
-                p += 1
-                while p < n and 48 <= buf[p] <= 57:
-                    if digits < 18:
-                        mant = mant * 10 + (buf[p] - 48)
-                        digits += mant > 0
-                        exp10 -= 1
-                    seen = True
-                    p += 1
-            if not seen:
-                return start, n_hard
-            if p < n and (buf[p] == 101 or buf[p] == 69):
-                p += 1
-                esign = 1
-                if p < n and (buf[p] == 45 or buf[p] == 43):
-                    esign = -1 if buf[p] == 45 else 1
-                    p += 1
-                e, eseen = 0, False
-                while p < n and 48 <= buf[p] <= 57:
-                    e = e * 10 + (buf[p] - 48)
-                    eseen = True
-                    p += 1
-                if not eseen:
-                    return start, n_hard
-                exp10 += esign * e
-            if p < n and not _is_space(buf[p]):
-                return start, n_hard
-            if digits <= 15 and 0 <= exp10 <= 22:
-                flat[k] = sign * (mant * 10.0 ** exp10)
-            elif digits <= 15 and -22 <= exp10 < 0:
-                flat[k] = sign * (mant / 10.0 ** (-exp10))
-            else:
-                if n_hard < hard.shape[0]:
-                    hard[n_hard, 0] = k
-                    hard[n_hard, 1] = start
-                n_hard += 1
-            k += 1
-        while p < n and buf[p] != 10:
-            if not _is_space(buf[p]):
-                return p, n_hard
-            p += 1
-        p += 1
-    return -1, n_hard
-
-
-def read_dump(path: str | Path) -> Trajectory:
+def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
     """Read a whole dump written by decks/*/dump.in into memory, in double
-    precision, positions in box coordinates."""
+    precision, positions in box coordinates. Row i of every frame is the
+    same disk (refused otherwise), unless same_disks is False: a scene
+    that deletes and creates disks (the silo puts its exits back on top
+    as new atoms) keeps the same count, not the same ids."""
     path = Path(path)
     if not path.is_file():
         raise DataError(f"{path}: missing trajectory file")
@@ -179,13 +98,16 @@ def read_dump(path: str | Path) -> Trajectory:
                       for k in range(n_frames)):
         raise DataError(f"{path}: not a dump of decks/*/dump.in (every frame's columns "
                         f"must be the first's, with {', '.join(DUMP_COLUMNS)})")
+    # compiled (numba): imported here, so that reading a run's record
+    # (the runner, every job) does not pay for loading the compiler
+    from .dump_numbers import parse_atoms
     data = np.empty((n_frames, natoms, len(columns)))
     buf = np.frombuffer(raw, dtype=np.uint8)
     hard = np.empty((1024, 2), dtype=np.int64)
-    bad, n_hard = _parse_atoms(buf, len(columns), data, hard)
+    bad, n_hard = parse_atoms(buf, len(columns), data, hard)
     if n_hard > len(hard):
         hard = np.empty((n_hard, 2), dtype=np.int64)
-        bad, n_hard = _parse_atoms(buf, len(columns), data, hard)
+        bad, n_hard = parse_atoms(buf, len(columns), data, hard)
     if bad >= 0:
         start = raw.rfind(b"\n", 0, bad) + 1
         text = raw[start:bad + 20].decode(errors="replace")
@@ -195,11 +117,13 @@ def read_dump(path: str | Path) -> Trajectory:
     for k, start in hard[:n_hard]:
         flat[k] = float(raw[start:start + 40].split()[0])
     col = {name: data[:, :, columns.index(name)] for name in DUMP_COLUMNS}
-    ids = col["id"][0].astype(np.int64)
-    if np.any(col["id"] != ids):
-        raise DataError(f"{path}: frames list the disks in different orders (dump_modify sort id)")
+    frame_ids = col["id"].astype(np.int64)
+    if same_disks and np.any(frame_ids != frame_ids[0]):
+        raise DataError(f"{path}: the frames hold different disks (ids), or in different "
+                        "orders (dump_modify sort id); a scene that creates disks is read "
+                        "with same_disks=False")
     steps = np.array([int(lines[k * per_frame + 1]) for k in range(n_frames)], dtype=np.int64)
-    return Trajectory(path, steps, ids, np.stack([col["x"], col["y"]], axis=-1),
+    return Trajectory(path, steps, frame_ids[0], frame_ids, np.stack([col["x"], col["y"]], axis=-1),
                       np.stack([col["vx"], col["vy"]], axis=-1), col["radius"],
                       col["type"].astype(np.int64))
 

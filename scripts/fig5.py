@@ -16,9 +16,9 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import EllipseCollection
 from matplotlib.colors import ListedColormap
+from PIL import Image
 
 from analysis import contact, hopper, structure
 from scripts import figio
@@ -81,27 +81,31 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     animate(run, band, figio.path_of(stem, ".gif"))
 
 
-def animate(run, band, path: Path, max_frames: int = 80) -> None:
+def animate(run, band, path: Path, max_frames: int = 80, fps: int = 10, dpi: int = 70) -> None:
+    """The discharge as a GIF of up to max_frames frames, to 95% out."""
     last = int(np.argmax(run.out >= 0.95 * run.traj.n_atoms)) or run.traj.n_frames - 1
     ks = np.unique(np.linspace(0, last, min(max_frames, last + 1)).astype(int))
-    fig, ax = plt.subplots(figsize=(4.5, 4.2), layout="constrained")
+    fig, ax = plt.subplots(figsize=(4.5, 4.2), layout="constrained", dpi=dpi)
     D = run.model["D"]
-
-    def draw(k):
-        ax.clear()
-        play = run.traj.types[k] == 1
-        disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
-        frame_axes(ax, run, f"t = {run.t[k]:.2f}, {run.out[k]} out")
-
-    # lay the frame out once: the axes do not move between frames, and
-    # constrained layout redone for each frame was most of the script's time
-    draw(ks[0])
+    play = run.traj.types[ks[0]] == 1
+    coll = disks(ax, run.traj.pos[ks[0]][play], D, band[play], BANDS, (0, 1))
+    frame_axes(ax, run, f"t = {run.t[ks[0]]:.2f}, {run.out[ks[0]]} out")
+    # the frame is laid out once (the axes do not move between frames) and
+    # each frame drawn once: only the disks and the title change
     fig.canvas.draw()
     fig.set_layout_engine("none")
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.gif")
-    FuncAnimation(fig, draw, frames=ks).save(tmp, writer=PillowWriter(fps=10), dpi=70)
-    os.replace(tmp, path)
+    frames = []
+    for k in ks:
+        coll.remove()
+        play = run.traj.types[k] == 1
+        coll = disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
+        ax.set_title(f"t = {run.t[k]:.2f}, {run.out[k]} out", fontsize=9)
+        fig.canvas.draw()
+        frames.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())).convert("RGB"))
     plt.close(fig)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}.gif")
+    frames[0].save(tmp, save_all=True, append_images=frames[1:], duration=1000 // fps, loop=0)
+    os.replace(tmp, path)
 
 
 if __name__ == "__main__":

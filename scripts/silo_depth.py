@@ -31,7 +31,9 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         series.setdefault(float(run.model["mu"]), []).append(
             {"N": run.N, "head": head, "head_over_D": head / run.model["D"],
              "v0": s["v0"], "v0_err": s["v0_err"], "W": s["W"], "W_err": s["W_err"],
-             "v0_over_sqrt_gA": s["v0_over_sqrt_gA"]})
+             "v0_over_sqrt_gA": s["v0_over_sqrt_gA"],
+             "peak_overlap_disk_disk_over_D": s["peak_overlap_disk_disk_over_D"],
+             "peak_overlap_disk_wall_over_D": s["peak_overlap_disk_wall_over_D"]})
     g = runs[0].model["g"]
     fig, (ax_v, ax_w) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
     data = {"a_over_D": facts["a_over_D"], "width_over_D": facts["width_over_D"], "series": {},
@@ -68,6 +70,9 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     ax_w.legend(fontsize=8)
     ax_w.set_title("(b) the rate against the head", fontsize=9)
     data["engines"] = figio.engines([r.record for r in runs])
+    # the contact model of each mu's runs, as the deck printed it (which
+    # rule and spring the numbers are of)
+    data["models"] = {f"{float(r.model['mu']):g}": r.model for r in runs}
     figio.save(fig, stem, data)
     for mu, d in data["series"].items():
         print(f"mu {mu}: v0 against sqrt(h): slope {d['slope_v0_vs_sqrt_h']:.2f} +- "

@@ -223,7 +223,7 @@ def check_bookkeeping(run):
     N = run.N
     assert N >= SMALL["N"]
     # beverloo.load has checked N at every check; every frame too:
-    traj = trajectory.read_dump(run.path / "traj.dump")
+    traj = trajectory.read_dump(run.path / "traj.dump", same_disks=False)
     assert traj.n_atoms == N and traj.n_frames >= 5
     check_frames(run, traj)
     parked = (traj.types == 2).sum(axis=1)
@@ -297,7 +297,7 @@ def test_skipped_feeds_keep_every_disk(run_scene):
     table = np.loadtxt(rundir / "silo.txt", ndmin=2)
     assert int(run.result["feed_skipped"]) > 0
     assert table[:, 2].max() > 2 * run.scene["per_row"]
-    traj = trajectory.read_dump(rundir / "traj.dump")
+    traj = trajectory.read_dump(rundir / "traj.dump", same_disks=False)
     assert traj.n_atoms == run.N
     check_frames(run, traj)
 
@@ -449,7 +449,7 @@ def test_killed_silo_resumes(silo, tmp_path, engine):
     assert np.allclose(np.diff(steps), run.scene["exit_every"], rtol=1e-6)
     assert len(table) == run.scene["checks"]
     assert len(np.unique(run.exits.id)) == len(run.exits.id) == int(run.result["n_out"])
-    traj = trajectory.read_dump(rundir / "traj.dump")
+    traj = trajectory.read_dump(rundir / "traj.dump", same_disks=False)
     assert traj.n_frames >= 2 and np.all(np.diff(traj.steps) > 0)
     assert not (rundir / checkpoint.CHECKPOINT).exists()
     assert not list(rundir.glob("checkpoint_*.data"))

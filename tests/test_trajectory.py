@@ -104,8 +104,14 @@ def test_a_malformed_number_is_refused_with_its_line(tmp_path, text, message):
 def test_a_dump_whose_frames_differ_in_order_or_columns_is_refused(tmp_path):
     rows = [[str(i + 1), "1", "0.1", "0.2", "0", "0", "0", "0", "0.015"] for i in range(3)]
     write_dump(tmp_path / "traj.dump", [rows, rows[::-1]])
-    with pytest.raises(trajectory.DataError, match="different orders"):
+    with pytest.raises(trajectory.DataError, match="different disks"):
         trajectory.read_dump(tmp_path / "traj.dump")
+    # a scene that creates disks (the silo's feed): the same count, new ids
+    born = [[str(i + 2)] + row[1:] for i, row in enumerate(rows)]
+    write_dump(tmp_path / "traj.dump", [rows, born])
+    traj = trajectory.read_dump(tmp_path / "traj.dump", same_disks=False)
+    assert np.array_equal(traj.frame_ids, [[1, 2, 3], [2, 3, 4]])
+    assert np.array_equal(traj.ids, [1, 2, 3])
     write_dump(tmp_path / "traj.dump", [[row[:8] for row in rows]],
                columns="id type x y z vx vy vz")
     with pytest.raises(trajectory.DataError, match="with id, type, x, y, vx, vy, radius"):
