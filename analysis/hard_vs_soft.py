@@ -142,7 +142,6 @@ def wall_seconds(members_by_kind: dict[str, list[Path]]) -> dict:
             for kind, dirs in members_by_kind.items()}
 
 
-
 def contact_settings(members_by_kind: dict[str, list[Path]]) -> dict:
     """{scene kind: [{overlap_tol, dt_over_tc}, ...]}: the soft contact
     settings its runs used (CONTACT MODEL lines; each distinct one once),

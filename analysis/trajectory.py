@@ -9,6 +9,7 @@ precision and without unit conversion: the decks use reduced units
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,12 +51,16 @@ class Trajectory:
 
 # the columns decks/*/dump.in write, of which a Trajectory keeps these
 DUMP_COLUMNS = ("id", "type", "x", "y", "vx", "vy", "radius")
+# a number the compiled parser leaves to float(): its text up to a blank
+_TOKEN = re.compile(rb"\S+")
 
 
-def _frames(path: Path, lines: list[bytes]) -> tuple[int, int]:
-    """(atoms per frame, frames) of a dump's lines, every frame checked to
-    hold the same atoms and to be whole: a killed run's last frame is cut
-    off, and reading it would misplace every later number."""
+def _frames(path: Path, lines: list[bytes]) -> tuple[int, list[str], np.ndarray]:
+    """(atoms per frame, the atom columns, (F,) steps) of a dump's lines,
+    every frame's header checked in one pass: the same atom count and
+    columns as the first frame's (with DUMP_COLUMNS), and the frame whole:
+    a killed run's last frame is cut off, and reading it would misplace
+    every later number."""
     if not lines or lines == [b""]:
         raise DataError(f"{path}: empty trajectory (no frame)")
     try:
@@ -65,17 +70,27 @@ def _frames(path: Path, lines: list[bytes]) -> tuple[int, int]:
     per_frame = 9 + natoms
     n_lines = len(lines) - (lines[-1] == b"")
     frames = -(-n_lines // per_frame)
+    columns = lines[8].decode().split()[2:] if n_lines > 8 else []
+    steps = []
     for k in range(frames):
         head = k * per_frame
         if head + 3 < n_lines and lines[head + 2].startswith(b"ITEM: NUMBER OF ATOMS") \
                 and int(lines[head + 3]) != natoms:
             raise DataError(f"{path}: frame {k} has {int(lines[head + 3])} atoms, the first "
                             f"had {natoms}; every frame must hold every disk")
+        if head + 8 >= n_lines:
+            break  # a cut-off header: the line count below names it
+        if (not lines[head].startswith(b"ITEM: TIMESTEP")
+                or lines[head + 8].decode().split()[2:] != columns
+                or any(c not in columns for c in DUMP_COLUMNS)):
+            raise DataError(f"{path}: not a dump of decks/*/dump.in (every frame's columns "
+                            f"must be the first's, with {', '.join(DUMP_COLUMNS)})")
+        steps.append(int(lines[head + 1]))
     if n_lines != frames * per_frame:
         raise DataError(
             f"{path}: truncated trajectory: {n_lines} lines for {frames} "
             f"frames of {natoms} atoms (expected {frames * per_frame})")
-    return natoms, frames
+    return natoms, columns, np.array(steps, dtype=np.int64)
 
 
 def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
@@ -88,16 +103,8 @@ def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
     if not path.is_file():
         raise DataError(f"{path}: missing trajectory file")
     raw = path.read_bytes()
-    lines = raw.split(b"\n")
-    natoms, n_frames = _frames(path, lines)
-    per_frame = 9 + natoms
-    columns = lines[8].decode().split()[2:]
-    missing = [c for c in DUMP_COLUMNS if c not in columns]
-    if missing or any(not lines[k * per_frame].startswith(b"ITEM: TIMESTEP")
-                      or lines[k * per_frame + 8].decode().split()[2:] != columns
-                      for k in range(n_frames)):
-        raise DataError(f"{path}: not a dump of decks/*/dump.in (every frame's columns "
-                        f"must be the first's, with {', '.join(DUMP_COLUMNS)})")
+    natoms, columns, steps = _frames(path, raw.split(b"\n"))
+    n_frames = len(steps)
     # compiled (numba): imported here, so that reading a run's record
     # (the runner, every job) does not pay for loading the compiler
     from .dump_numbers import parse_atoms
@@ -115,14 +122,13 @@ def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
                         f"not {len(columns)} numbers ({text!r})")
     flat = data.reshape(-1)
     for k, start in hard[:n_hard]:
-        flat[k] = float(raw[start:start + 40].split()[0])
+        flat[k] = float(_TOKEN.match(raw, start).group())
     col = {name: data[:, :, columns.index(name)] for name in DUMP_COLUMNS}
     frame_ids = col["id"].astype(np.int64)
     if same_disks and np.any(frame_ids != frame_ids[0]):
         raise DataError(f"{path}: the frames hold different disks (ids), or in different "
                         "orders (dump_modify sort id); a scene that creates disks is read "
                         "with same_disks=False")
-    steps = np.array([int(lines[k * per_frame + 1]) for k in range(n_frames)], dtype=np.int64)
     return Trajectory(path, steps, frame_ids[0], frame_ids, np.stack([col["x"], col["y"]], axis=-1),
                       np.stack([col["vx"], col["vy"]], axis=-1), col["radius"],
                       col["type"].astype(np.int64))

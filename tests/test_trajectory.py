@@ -75,7 +75,8 @@ def write_dump(path, frames, columns="id type x y z vx vy vz radius"):
 # more than 15 digits, powers of ten beyond 1e22 either way, signs, zeros
 NUMBERS = ["0.0645898242823", "-2.16556052181", "7.26366129298e-13", "-6.00280867463e-15",
            "1e+20", "-1e-300", "0.1000000000000000055511151231257827", "123456789012345678901",
-           "+3", "-0", "5e-324", "2.5E-05", "0", "4.9406564584124654e-324"]
+           "+3", "-0", "5e-324", "2.5E-05", "0", "4.9406564584124654e-324",
+           "0.1000000000000000055511151231257827021181583404541015625"]
 
 
 def test_every_number_is_read_as_strtod_reads_it(tmp_path):
@@ -86,7 +87,7 @@ def test_every_number_is_read_as_strtod_reads_it(tmp_path):
     want = np.array([[float(r[2]), float(r[3]), float(r[5]), float(r[6])] for r in rows])
     got = np.concatenate([traj.pos[1], traj.vel[1]], axis=1)
     assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
-    assert np.array_equal(traj.steps, [0, 10]) and np.array_equal(traj.ids, np.arange(1, 15))
+    assert np.array_equal(traj.steps, [0, 10]) and np.array_equal(traj.ids, np.arange(1, len(NUMBERS) + 1))
 
 
 @pytest.mark.parametrize("text,message", [
