@@ -1,0 +1,51 @@
+"""The order of ready jobs (workflow/scheduling.py): longest chain first."""
+import json
+
+from workflow import scheduling
+
+BED = "settle/D~0.025"
+LONG = "hopper/a~8_mu~0.5_mu_wall~0.5_t_max~5_t_quiet~0.1"
+SHORT = "hopper/a~7"
+
+
+def record(tmp_path, runs, figures=None):
+    path = tmp_path / "bench_tiers.json"
+    path.write_text(json.dumps({"tiers": [{"tier": "figures", "profile": {
+        "job_seconds_by_run": runs, "figure_seconds": figures or {}}}]}))
+    return path
+
+
+def test_a_bed_waits_for_its_longest_discharge(tmp_path):
+    path = record(tmp_path, {BED: 10.0, LONG: 40.0, SHORT: 20.0, "fluid/default": 45.0})
+    assert scheduling.run_priority("settle", "D~0.025", path) == 50.0
+    assert scheduling.run_priority("hopper", "a~7", path) == 20.0
+    # the bed goes before a longer job that nothing waits for
+    assert scheduling.run_priority("settle", "D~0.025", path) > \
+        scheduling.run_priority("fluid", "default", path)
+
+
+def test_an_unrecorded_run_gets_its_scenes_median(tmp_path):
+    path = record(tmp_path, {LONG: 40.0, SHORT: 20.0, "hopper/a~5": 6.0})
+    assert scheduling.run_priority("hopper", "a~9", path) == 20.0
+    assert scheduling.run_priority("vibrate", "default", path) == 0.0
+
+
+def test_a_name_the_schema_no_longer_parses_keeps_its_own_seconds(tmp_path):
+    path = record(tmp_path, {BED: 10.0, "hopper/no_such_input~1": 99.0})
+    assert scheduling.run_priority("settle", "D~0.025", path) == 10.0
+    assert scheduling.run_priority("hopper", "no_such_input~1", path) == 99.0
+
+
+def test_no_record_orders_nothing(tmp_path):
+    missing = tmp_path / "none.json"
+    assert scheduling.run_priority("settle", "default", missing) == 0.0
+    assert scheduling.figure_priority("fig6", missing) == 0.0
+    broken = tmp_path / "broken.json"
+    broken.write_text("{")
+    assert scheduling.run_priority("settle", "default", broken) == 0.0
+
+
+def test_figures_take_their_scripts_seconds(tmp_path):
+    path = record(tmp_path, {}, {"fig7": 10.1})
+    assert scheduling.figure_priority("fig7", path) == 10.1
+    assert scheduling.figure_priority("fig6", path) == 0.0

@@ -1,0 +1,96 @@
+"""The order in which Snakemake starts the jobs that are ready: the longest
+chain first.
+
+Snakemake starts, of the jobs whose inputs exist, those of the highest
+priority that fit the cores. Left without priorities it starts them in an
+order that knows nothing of their length, and a long job started late runs
+alone at the end while the other cores wait. Longest-first list scheduling
+keeps that tail to about the length of the shortest jobs. A job's priority
+is the seconds from its start to the end of the longest chain of runs
+that wait for it: its own seconds, plus, for a bed, the longest chain of
+the runs that start from it.
+
+The seconds are those the last `make bench-tiers` measured for each job
+(FIGURES/bench_tiers.json, `job_seconds_by_run` of each tier): a record of
+this project's own runs, not of this machine, so only their order matters.
+A run it does not hold (another variant, a new scene) gets the median of
+its scene's recorded runs, a figure the seconds its script took there, and
+anything else 0: then Snakemake's own order decides, as without this
+module.
+"""
+from __future__ import annotations
+
+import json
+import statistics
+from functools import lru_cache
+from pathlib import Path
+
+from workflow import schema
+from workflow.imports import REPO
+
+RECORD = REPO / "figures" / "bench_tiers.json"
+
+
+@lru_cache(maxsize=None)
+def recorded(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
+    """The job seconds of every run ("SCENE/NAME") and figure script
+    (figure name) the record holds; empty where it holds none or cannot
+    be read (an order is a hint: a missing record is no error)."""
+    try:
+        tiers = json.loads(path.read_text())["tiers"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}, {}
+    runs, figs = {}, {}
+    for tier in tiers:
+        prof = tier.get("profile") or {}
+        runs.update(prof.get("job_seconds_by_run") or {})
+        figs.update(prof.get("figure_seconds") or {})
+    return runs, figs
+
+
+def chain_seconds(runs: dict[str, float]) -> dict[str, float]:
+    """Seconds from each recorded run's start to the end of the longest
+    chain of recorded runs that start from it (its own seconds for a run
+    nothing starts from). Names the schema no longer parses are left out
+    of the chains (their own seconds are kept)."""
+    below: dict[str, list[str]] = {}
+    for key in runs:
+        scene, _, name = key.partition("/")
+        try:
+            up = schema.parse(scene, name).upstream()
+        except (schema.ParameterError, KeyError, ValueError):
+            continue
+        if up is not None:
+            below.setdefault(f"{up.scene}/{up.name}", []).append(key)
+    out: dict[str, float] = {}
+
+    def chain(key: str) -> float:
+        if key not in out:
+            after = [chain(k) for k in below.get(key, [])]
+            out[key] = runs.get(key, 0.0) + max(after, default=0.0)
+        return out[key]
+
+    for key in set(runs) | set(below):
+        chain(key)
+    return out
+
+
+@lru_cache(maxsize=None)
+def _chains(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
+    runs, _ = recorded(path)
+    by_scene: dict[str, list[float]] = {}
+    for key, seconds in runs.items():
+        by_scene.setdefault(key.partition("/")[0], []).append(seconds)
+    return chain_seconds(runs), {s: statistics.median(v) for s, v in by_scene.items()}
+
+
+def run_priority(scene: str, name: str, path: Path = RECORD) -> float:
+    """The priority of the run SCENE/NAME: the seconds of its longest chain
+    (recorded), else its scene's median run, else 0."""
+    chains, medians = _chains(path)
+    return round(chains.get(f"{scene}/{name}", medians.get(scene, 0.0)), 2)
+
+
+def figure_priority(figure: str, path: Path = RECORD) -> float:
+    """The priority of a figure's script: its recorded seconds, else 0."""
+    return round(recorded(path)[1].get(figure, 0.0), 2)
