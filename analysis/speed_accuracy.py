@@ -262,10 +262,14 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
 
 def hard_reference(points: list[dict], fits: dict) -> dict:
     """Per case and observable with hard-disk runs (edmd): their mean and
-    95% interval over the members, the soft stiff limit minus it (relative
-    to it, with the two standard errors in quadrature: the model's own
-    error, which no setting of the knobs removes) and every soft point's
-    error against it (`errors_vs_hard`); and the hard runs' cost."""
+    95% interval over the members; the soft stiff limit minus it, relative
+    to it (the model's own error, which no setting of the knobs removes),
+    its error (the difference's two standard errors in quadrature, over the
+    hard mean) and 95% interval on the hard runs' n - 1 degrees of freedom,
+    resolved where that interval excludes 0; every soft point's error
+    against it (`errors_vs_hard`); and the hard runs' cost."""
+    from scipy import stats
+
     from . import results
     out = {}
     for scene in dict.fromkeys(p["scene"] for p in points if p.get("hard")):
@@ -280,11 +284,18 @@ def hard_reference(points: list[dict], fits: dict) -> dict:
             fit = fits.get(f"{scene}/{obs}")
             if fit and np.isfinite(h["mean"]) and h["mean"] != 0:
                 rel = fit["y0"] / h["mean"] - 1
-                err = abs(fit["y0"] / h["mean"]) * math.hypot(
-                    fit["y0_err"] / fit["y0"] if fit["y0"] else 0.0,
-                    h["sem"] / h["mean"] if np.isfinite(h["sem"]) else 0.0)
-                row["stiff_limit_over_hard_minus_1"] = {"value": rel, "error": err,
-                                                        "resolved": bool(abs(rel) > 2 * err)}
+                # the error of the difference stiff limit - hard, in units of
+                # the hard mean: the test of y0 = hard (a ratio's linearised
+                # error, scaled by y0/hard, would shrink with the gap it tests)
+                err = math.hypot(fit["y0_err"], h["sem"] if np.isfinite(h["sem"]) else 0.0) \
+                    / abs(h["mean"])
+                # 95% with the hard runs' degrees of freedom (n - 1: a few
+                # runs, where 2 standard errors would claim far more than 95%)
+                half = float(stats.t.ppf(0.975, h["n"] - 1) * err) if h["n"] > 1 \
+                    else float("inf")
+                row["stiff_limit_over_hard_minus_1"] = {
+                    "value": rel, "error": err, "interval_95": [rel - half, rel + half],
+                    "dof": h["n"] - 1, "resolved": bool(abs(rel) > half)}
             entry["observables"][obs] = row
             for p in points:
                 if p["scene"] == scene and not p.get("hard") and p["ok"]:

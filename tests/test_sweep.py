@@ -117,3 +117,21 @@ def test_the_decks_carry_a_setting_the_rule_accepts():
         assert [float(spec["overlap_tol"].default), float(spec["steps_per_contact"].default)] \
             == c["default"], deck
         assert c["default_accepted"], deck
+
+
+def hard_runs(values):
+    return [{"scene": "hopper", "engine": "edmd", "hard": True, "ok": True,
+             "cost_s_per_tau": 1.0, "values": {"v_exit": v, "rate": v}} for v in values]
+
+
+@pytest.mark.parametrize("stiff, resolved", [(3.78, False), (3.5, True)])
+def test_a_gap_from_the_hard_disks_is_resolved_at_95_percent_on_their_runs(stiff, resolved):
+    # three hard runs: mean 4, s.e. 0.1; 95% on 2 degrees of freedom is
+    # 4.30 s.e. (2 s.e. would call a gap of 0.22 resolved)
+    fits = {f"hopper/{o}": {"y0": stiff, "y0_err": 0.0} for o in ("v_exit", "rate")}
+    out = rule.hard_reference(hard_runs([4 - 0.1 * 3 ** 0.5, 4.0, 4 + 0.1 * 3 ** 0.5]), fits)
+    d = out["hopper"]["observables"]["v_exit"]["stiff_limit_over_hard_minus_1"]
+    assert d["value"] == pytest.approx(stiff / 4 - 1)
+    assert d["error"] == pytest.approx(0.1 / 4)
+    assert d["interval_95"][1] - d["value"] == pytest.approx(4.303 * 0.1 / 4, rel=1e-3)
+    assert d["resolved"] is resolved

@@ -106,6 +106,13 @@ def deck_guards() -> list[tuple[str, str]]:
     return out
 
 
+def t95(n: int) -> float:
+    """The factor on a standard error over n runs that gives a two-sided
+    95% interval (Student's t on n - 1 degrees of freedom)."""
+    from scipy import stats
+    return float(stats.t.ppf(0.975, n - 1)) if n > 1 else float("inf")
+
+
 def environment(fig: dict | None = None) -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
@@ -113,7 +120,7 @@ def environment(fig: dict | None = None) -> jinja2.Environment:
     env.filters.update(n=number, pct=percent, spct=signed_percent)
     env.globals.update(fig=load_figures() if fig is None else fig, deck=deck,
                        figures=figures, schema=schema, math=math, refusals=refusals,
-                       deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK)
+                       deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK, t95=t95)
     return env
 
 
