@@ -29,6 +29,11 @@ MIN_PSI6 = 0.5            # |psi6| both ends of a solid bond need: without
                           # six-fold order a disk has no direction to align
 MIN_SOLID_BONDS = 4       # solid bonds of a crystalline disk (of 6)
 ORDERED_FRACTION = 0.5    # crystalline disks in an ordered layer
+# elastic hard disks in equilibrium: liquid below area fraction 0.700,
+# liquid-hexatic coexistence to 0.716, solid above 0.720 (Bernard and
+# Krauth, PRL 107, 155704, 2011)
+HARD_DISK_PHASES = {"liquid_below": 0.700, "solid_above": 0.720,
+                    "source": "Bernard and Krauth, PRL 107, 155704, 2011"}
 
 
 def close_packing_density(D: float) -> float:

@@ -112,6 +112,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         "np": run["record"]["np"],
         "parameters": {**run["scene"], **run["model"]},
         "paper": paper.SETTLED,
+        "hard_disk_phases": structure.HARD_DISK_PHASES,
         "order_criterion": {"coherence": structure.COHERENCE,
                             "min_abs_psi6": structure.MIN_PSI6,
                             "min_solid_bonds": structure.MIN_SOLID_BONDS,

@@ -113,6 +113,14 @@ def t95(n: int) -> float:
     return float(stats.t.ppf(0.975, n - 1)) if n > 1 else float("inf")
 
 
+def z95() -> float:
+    """The factor on a standard error that gives a two-sided 95% interval
+    of a normal variate (an error from many samples, such as a run's
+    blocks)."""
+    from scipy import stats
+    return float(stats.norm.ppf(0.975))
+
+
 def environment(fig: dict | None = None) -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
@@ -120,7 +128,8 @@ def environment(fig: dict | None = None) -> jinja2.Environment:
     env.filters.update(n=number, pct=percent, spct=signed_percent)
     env.globals.update(fig=load_figures() if fig is None else fig, deck=deck,
                        figures=figures, schema=schema, math=math, refusals=refusals,
-                       deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK, t95=t95)
+                       deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK, t95=t95,
+                       z95=z95())
     return env
 
 
