@@ -98,7 +98,8 @@ def title(holes: list[dict], first) -> str:
     counts = sorted({n for h in holes for n in h["N"]})
     return (f"2D Beverloo law: constant-head silo, {width}, "
             f"N = {'-'.join(str(n) for n in counts[::max(1, len(counts) - 1)])} disks, "
-            f"e = {first.model['e']:g}, mu = {first.model['mu']:g}, "
+            f"e = {first.model['e']:g}, e_t = {first.model.get('e_t', 1.0):g}, "
+            f"mu = {first.model['mu']:g}, "
             f"{first.record['engine']}")
 
 
