@@ -9,6 +9,7 @@ never for speed.
   gravity; the benchmark times only its last run command.
 """
 import math
+import re
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ import pytest
 from analysis import collision, contact, cost, trajectory
 from workflow import schema
 from scripts import bench
+from conftest import ENGINES
 
 COPIES = 16
 
@@ -79,3 +81,22 @@ def test_chute_refuses_liggghts(run_scene, raw_engine):
         run_scene("chute", "liggghts", steps=1)
     status, out = raw_engine("chute.in", "liggghts", steps=1)
     assert status != 0 and "decks/chute.in is LAMMPS only" in out
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_the_exit_loop_prints_its_timing_only_when_asked(shared_scene, engine):
+    """loop_timing 1 ends every run of the hopper's exit loop with the
+    engine's timing table, which the benchmark sums; 0 prints none. The
+    discharge is the same either way: the same disks leave at the same
+    steps, the same frames are written."""
+    runs = {flag: shared_scene("hopper", engine, t_max=0.02, loop_timing=flag) for flag in (0, 1)}
+    logs = {flag: (r / "screen.log").read_text(errors="replace") for flag, r in runs.items()}
+    chunks = {flag: len(re.findall(r"Loop time of \S+ on \d+ procs for [1-9]\d* steps", text))
+              for flag, text in logs.items()}
+    assert chunks[0] == chunks[1] > 5
+    assert bench.breakdown(runs[0]) is None
+    profile = bench.breakdown(runs[1])
+    table_rows = len(re.findall(r"^Pair\s*[|t]", logs[1], flags=re.M))
+    assert table_rows == chunks[1] and profile["Pair"] > 0
+    for name in ("exits.dump", "traj.dump"):
+        assert (runs[0] / name).read_bytes() == (runs[1] / name).read_bytes()
