@@ -260,16 +260,33 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
     return fits, noise, ref
 
 
+def gap_from_hard(fit: dict, hard: dict) -> dict:
+    """The stiff limit's gap from the hard-disk mean, relative to it, with
+    its error (the difference's two standard errors in quadrature, over
+    the hard mean: the test of y0 = hard; a ratio's linearised error,
+    scaled by y0/hard, would shrink with the gap it tests) and its 95%
+    interval on the Welch-Satterthwaite degrees of freedom of the two
+    errors (the fit's: its points less its parameters; the hard runs':
+    n - 1), resolved where the interval excludes 0. fit: stiff_limit's
+    dict; hard: results.mean_interval's, over at least two runs."""
+    from scipy import stats
+    rel = fit["y0"] / hard["mean"] - 1
+    a, b = fit["y0_err"] ** 2, hard["sem"] ** 2
+    fit_dof = fit["n"] - (1 if fit.get("model") == "mean" else 2)
+    terms = (a * a / fit_dof if fit_dof > 0 else float("inf")) + b * b / (hard["n"] - 1)
+    dof = (a + b) ** 2 / terms if terms > 0 else float(hard["n"] - 1)
+    err = math.sqrt(a + b) / abs(hard["mean"])
+    half = float(stats.t.ppf(0.975, dof) * err) if np.isfinite(err) else float("nan")
+    return {"value": rel, "error": err, "interval_95": [rel - half, rel + half],
+            "dof": dof, "resolved": bool(abs(rel) > half)}
+
+
 def hard_reference(points: list[dict], fits: dict) -> dict:
     """Per case and observable with hard-disk runs (edmd): their mean and
-    95% interval over the members; the soft stiff limit minus it, relative
-    to it (the model's own error, which no setting of the knobs removes),
-    its error (the difference's two standard errors in quadrature, over the
-    hard mean) and 95% interval on the hard runs' n - 1 degrees of freedom,
-    resolved where that interval excludes 0; every soft point's error
-    against it (`errors_vs_hard`); and the hard runs' cost."""
-    from scipy import stats
-
+    95% interval over the members; the soft stiff limit's gap from it
+    (gap_from_hard: the model's own error, which no setting of the knobs
+    removes), where at least two hard runs give it an error; every soft
+    point's error against it (`errors_vs_hard`); and the hard runs' cost."""
     from . import results
     out = {}
     for scene in dict.fromkeys(p["scene"] for p in points if p.get("hard")):
@@ -282,20 +299,8 @@ def hard_reference(points: list[dict], fits: dict) -> dict:
             h = results.mean_interval([p["values"][obs] for p in hard])
             row = {"hard": h}
             fit = fits.get(f"{scene}/{obs}")
-            if fit and np.isfinite(h["mean"]) and h["mean"] != 0:
-                rel = fit["y0"] / h["mean"] - 1
-                # the error of the difference stiff limit - hard, in units of
-                # the hard mean: the test of y0 = hard (a ratio's linearised
-                # error, scaled by y0/hard, would shrink with the gap it tests)
-                err = math.hypot(fit["y0_err"], h["sem"] if np.isfinite(h["sem"]) else 0.0) \
-                    / abs(h["mean"])
-                # 95% with the hard runs' degrees of freedom (n - 1: a few
-                # runs, where 2 standard errors would claim far more than 95%)
-                half = float(stats.t.ppf(0.975, h["n"] - 1) * err) if h["n"] > 1 \
-                    else float("inf")
-                row["stiff_limit_over_hard_minus_1"] = {
-                    "value": rel, "error": err, "interval_95": [rel - half, rel + half],
-                    "dof": h["n"] - 1, "resolved": bool(abs(rel) > half)}
+            if fit and np.isfinite(h["mean"]) and h["mean"] != 0 and h["n"] > 1:
+                row["stiff_limit_over_hard_minus_1"] = gap_from_hard(fit, h)
             entry["observables"][obs] = row
             for p in points:
                 if p["scene"] == scene and not p.get("hard") and p["ok"]:

@@ -49,3 +49,19 @@ def test_figures_take_their_scripts_seconds(tmp_path):
     path = record(tmp_path, {}, {"fig7": 10.1})
     assert scheduling.figure_priority("fig7", path) == 10.1
     assert scheduling.figure_priority("fig6", path) == 0.0
+
+
+def test_a_new_bed_ranks_with_the_recorded_beds_chains(tmp_path):
+    path = record(tmp_path, {BED: 10.0, LONG: 40.0, SHORT: 20.0})
+    # the settle scene's one recorded chain: 10 + 40
+    assert scheduling.run_priority("settle", "D~0.03", path) == 50.0
+
+
+def test_a_malformed_record_orders_nothing(tmp_path):
+    for text in ('{"tiers": [null]}', '{"tiers": [{"profile": {"job_seconds_by_run": [1]}}]}',
+                 '{"tiers": 3}'):
+        path = tmp_path / "bad.json"
+        path.write_text(text)
+        scheduling.recorded.cache_clear()
+        scheduling._chains.cache_clear()
+        assert scheduling.run_priority("settle", "default", path) == 0.0

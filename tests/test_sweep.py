@@ -128,10 +128,29 @@ def hard_runs(values):
 def test_a_gap_from_the_hard_disks_is_resolved_at_95_percent_on_their_runs(stiff, resolved):
     # three hard runs: mean 4, s.e. 0.1; 95% on 2 degrees of freedom is
     # 4.30 s.e. (2 s.e. would call a gap of 0.22 resolved)
-    fits = {f"hopper/{o}": {"y0": stiff, "y0_err": 0.0} for o in ("v_exit", "rate")}
+    fits = {f"hopper/{o}": {"y0": stiff, "y0_err": 0.0, "n": 5, "model": "line"}
+            for o in ("v_exit", "rate")}
     out = rule.hard_reference(hard_runs([4 - 0.1 * 3 ** 0.5, 4.0, 4 + 0.1 * 3 ** 0.5]), fits)
     d = out["hopper"]["observables"]["v_exit"]["stiff_limit_over_hard_minus_1"]
     assert d["value"] == pytest.approx(stiff / 4 - 1)
     assert d["error"] == pytest.approx(0.1 / 4)
     assert d["interval_95"][1] - d["value"] == pytest.approx(4.303 * 0.1 / 4, rel=1e-3)
     assert d["resolved"] is resolved
+
+
+def test_the_gap_from_the_hard_disks_takes_welchs_degrees_of_freedom():
+    # equal errors, 2 degrees of freedom each (a line through 4 points,
+    # 3 hard runs): Welch-Satterthwaite gives 4, t = 2.776
+    fit = {"y0": 3.9, "y0_err": 0.1, "n": 4, "model": "line"}
+    hard = {"mean": 4.0, "sem": 0.1, "n": 3}
+    d = rule.gap_from_hard(fit, hard)
+    assert d["dof"] == pytest.approx(4.0)
+    assert d["error"] == pytest.approx(0.1 * 2 ** 0.5 / 4)
+    assert d["interval_95"][1] - d["value"] == pytest.approx(2.776 * d["error"], rel=1e-3)
+
+
+def test_one_hard_run_gives_no_gap():
+    fits = {f"hopper/{o}": {"y0": 3.0, "y0_err": 0.0, "n": 3, "model": "line"}
+            for o in ("v_exit", "rate")}
+    out = rule.hard_reference(hard_runs([4.0]), fits)
+    assert "stiff_limit_over_hard_minus_1" not in out["hopper"]["observables"]["v_exit"]

@@ -116,7 +116,7 @@ def save(stem: Path, rows: list[dict]) -> None:
         rows = [r for r in json.loads(target.read_text())["tiers"] if r["tier"] not in timed] + rows
     rows = sorted(rows, key=lambda r: order.index(r["tier"]) if r["tier"] in order else len(order))
     tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
-    tmp.write_text(json.dumps(plain({"cores": os.cpu_count(), "tiers": rows,
+    tmp.write_text(json.dumps(plain({"cores": build.machine_cores(), "tiers": rows,
                                      "paper_tier_goals": PAPER_TIER_GOALS}),
                               indent=2, sort_keys=True) + "\n")
     os.replace(tmp, target)

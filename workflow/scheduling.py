@@ -16,7 +16,10 @@ this project's own runs, not of this machine, so only their order matters.
 A run it does not hold (another variant, a new scene) gets the median of
 its scene's recorded runs, a figure the seconds its script took there, and
 anything else 0: then Snakemake's own order decides, as without this
-module.
+module. The chains are those of the recorded builds, not of the build at
+hand: a bed is ranked by the longest discharge ever recorded from it, and
+a chain ends at its last run (the figure scripts after it, seconds each,
+are left out).
 """
 from __future__ import annotations
 
@@ -36,15 +39,14 @@ def recorded(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
     """The job seconds of every run ("SCENE/NAME") and figure script
     (figure name) the record holds; empty where it holds none or cannot
     be read (an order is a hint: a missing record is no error)."""
-    try:
-        tiers = json.loads(path.read_text())["tiers"]
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}, {}
     runs, figs = {}, {}
-    for tier in tiers:
-        prof = tier.get("profile") or {}
-        runs.update(prof.get("job_seconds_by_run") or {})
-        figs.update(prof.get("figure_seconds") or {})
+    try:
+        for tier in json.loads(path.read_text())["tiers"]:
+            prof = tier.get("profile") or {}
+            runs.update({str(k): float(v) for k, v in (prof.get("job_seconds_by_run") or {}).items()})
+            figs.update({str(k): float(v) for k, v in (prof.get("figure_seconds") or {}).items()})
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return {}, {}
     return runs, figs
 
 
@@ -78,15 +80,17 @@ def chain_seconds(runs: dict[str, float]) -> dict[str, float]:
 @lru_cache(maxsize=None)
 def _chains(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
     runs, _ = recorded(path)
+    chains = chain_seconds(runs)
     by_scene: dict[str, list[float]] = {}
-    for key, seconds in runs.items():
-        by_scene.setdefault(key.partition("/")[0], []).append(seconds)
-    return chain_seconds(runs), {s: statistics.median(v) for s, v in by_scene.items()}
+    for key in runs:
+        by_scene.setdefault(key.partition("/")[0], []).append(chains[key])
+    return chains, {s: statistics.median(v) for s, v in by_scene.items()}
 
 
 def run_priority(scene: str, name: str, path: Path = RECORD) -> float:
     """The priority of the run SCENE/NAME: the seconds of its longest chain
-    (recorded), else its scene's median run, else 0."""
+    (recorded), else the median chain of its scene's recorded runs (a new
+    bed waits for discharges like the recorded beds), else 0."""
     chains, medians = _chains(path)
     return round(chains.get(f"{scene}/{name}", medians.get(scene, 0.0)), 2)
 
