@@ -305,3 +305,12 @@ def test_a_digest_reads_commands_not_comments():
             'print "x # kept"  # dropped\nprint \'b\'   # dropped\n')
     assert decks.commands(text) == 'variable a index 1\nprint "x # kept"\nprint \'b\''
     assert decks.commands(text) != decks.commands(text.replace("index 1", "index 2"))
+
+
+def test_every_figure_at_its_defaults_names_runs_its_decks_accept():
+    """Each figure's plan resolves at the defaults: every input it gives
+    is one its deck declares, in range (a plan that names an input no deck
+    has fails here, not when its target is first built)."""
+    for name in figures.names():
+        runs = figures.runs(figures.figure(name), {})
+        assert runs, name
