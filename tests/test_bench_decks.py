@@ -100,3 +100,37 @@ def test_the_exit_loop_prints_its_timing_only_when_asked(shared_scene, engine):
     assert table_rows == chunks[1] and profile["Pair"] > 0
     for name in ("exits.dump", "traj.dump"):
         assert (runs[0] / name).read_bytes() == (runs[1] / name).read_bytes()
+
+
+@pytest.mark.parametrize("angle", [30.0, 60.0])
+def test_the_classic_history_pair_holds_coulomb_friction(run_scene, angle):
+    """lammps_pair history (gran/hooke/history between disks) gives every
+    oblique frictional collision the restitution of the default pair
+    granular (linear_history) to 1e-6, and its tangential outcome to within
+    the peak overlap over D: the two styles take the relative velocity at
+    slightly different points of the overlap (measured: 0.19% at 30 degrees,
+    where the disks stick, with overlaps of 0.23% of D; 3e-5 at 60, where
+    they slide), a difference of the soft contact's own size."""
+    hits, overlap = {}, 0.0
+    for style in ("auto", "history"):
+        rundir = run_scene("collision", "lammps", kind="pair", v=5.0, vmax=15.0, copies=COPIES,
+                           impact_angle=angle, mu=0.5, lammps_pair=style)
+        record, traj = trajectory.load_run(rundir)
+        model = contact.read_contact_model(rundir)
+        hits[style] = collision.measure(traj, "pair", COPIES, model["dt"])
+        overlap = max([overlap] + [h.peak_overlap / model["D"] for h in hits[style]])
+        # the neighbour list names the pair style the run used
+        assert f"pair {'gran/hooke/history' if style == 'history' else 'granular'}, perpetual" \
+            in (rundir / "screen.log").read_text()
+    for name, tol in (("e", 1e-6), ("tangential_ratio", overlap)):
+        a = np.array([getattr(h, name) for h in hits["auto"]])
+        b = np.array([getattr(h, name) for h in hits["history"]])
+        assert np.all(np.isfinite(a)) and np.all(np.abs(b / a - 1) < tol), (name, a, b)
+
+
+@pytest.mark.parametrize("inputs", [{}, {"mu": 0.5, "mu_wall": 0.5, "mu_roll": 0.1}])
+def test_the_history_pair_refuses_a_model_it_does_not_hold(inputs):
+    """Without friction, or with rolling resistance, lammps_pair history is
+    refused before any engine starts, naming the input."""
+    with pytest.raises(schema.ParameterError, match="lammps_pair history"):
+        schema.Run.make("hopper", {**inputs, "lammps_pair": "history"})

@@ -3,8 +3,9 @@ figures use, against LAMMPS's own benchmarks as published and this machine:
 the settling run with the paper's rule (LAMMPS gran/hooke, LAMMPS pair
 granular holding the same rule, LIGGGHTS hooke/stiffness); the discharge
 through 10 D with each tangential model (the paper's rule, frictionless,
-Coulomb friction, rolling resistance on the polydisperse bed, as fig 3 and
-`repose` drain it); the vibrated bed on both floors at fig 7's omega = 3000;
+Coulomb friction on pair granular and on the classic gran/hooke/history,
+rolling resistance on the polydisperse bed, as fig 3 and `repose` drain
+it); the vibrated bed on both floors at fig 7's omega = 3000;
 the constant-head silo at the size of `make beverloo`; LAMMPS's
 bench/in.chute from a flowing state made once by the deck's own start
 (CHUTE_STATE; not remade), and bench/in.lj (the machine's calibration). One
@@ -33,6 +34,8 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("hopper", "hopper, the paper's rule", HOPPER, (1,)),
     ("hopper", "hopper, frictionless", {**HOPPER, "e_t": 1}, (1,)),
     ("hopper", "hopper, Coulomb friction", {**HOPPER, **models.inputs("coulomb")}, (1,)),
+    ("hopper", "hopper, Coulomb friction on gran/hooke/history",
+     {**HOPPER, **models.inputs("coulomb"), "lammps_pair": "history"}, (1,)),
     ("hopper", "hopper, rolling resistance", {**HOPPER, **models.inputs("coulomb"),
                                               "mu_roll": 0.1, "dispersity": 0.15}, (1,)),
     ("vibrate", "vibrate, moving floor", {**VIBRATE, "floor": "moving", "H": 2}, (1,)),
