@@ -234,3 +234,8 @@ def test_a_run_through_the_runner_finishes(tmp_path, scene, variables):
         c["collisions_disk_disk"] + c["collisions_disk_wall"] + c["cell_crossings"]
         + c["stale_events"])
     assert c["events_per_second"] == pytest.approx(c["events"] / c["seconds"], rel=1e-4)
+
+
+def test_the_exit_loops_timing_tables_only_at_zero(tmp_path):
+    line = refused(cli("hopper", tmp_path, loop_timing=1), "loop_timing")
+    assert "edmd prints none" in line
