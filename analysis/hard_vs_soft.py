@@ -96,6 +96,23 @@ def tc_series(by_tc: dict[float, list[Path]], keys: tuple[str, ...]) -> dict:
     return out
 
 
+def tc_moves(by_tc: dict[float, list[Path]], keys: tuple[str, ...], default: float) -> dict:
+    """{number: {t_c: results.unpaired_difference}}: each number at every
+    other t_c minus its value at the default t_c, with Welch's 95%
+    interval over the seeds (resolved: the number moves with t_c)."""
+    base = numbers_over_seeds(by_tc[default])
+    out: dict[str, dict] = {}
+    for t_c, dirs in sorted(by_tc.items()):
+        if t_c == default:
+            continue
+        found = numbers_over_seeds(dirs)
+        for key in keys:
+            if key in found and key in base:
+                out.setdefault(key, {})[f"{t_c:g}"] = results.unpaired_difference(
+                    base[key], found[key])
+    return out
+
+
 def relative_rows(comparison: dict) -> list[dict]:
     """The comparison as rows for a forest plot: number, relative
     difference soft/hard - 1 and its 95% interval (finite ones only)."""

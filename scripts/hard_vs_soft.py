@@ -222,7 +222,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         "not_compared": list(hard_vs_soft.INPUT_DRAWS),
         "arches": {"jams": jams, "soft_minus_hard": jam_diff, "interval": "95% Wilson; "
                    "differences: Newcombe's hybrid score interval"},
-        "tc": {"series": tc, "t_c_default": facts["t_c_default"], "collapse_at_t_c_0": collapse},
+        "tc": {"series": tc, "t_c_default": facts["t_c_default"], "collapse_at_t_c_0": collapse,
+               "moves": hard_vs_soft.tc_moves(by_tc, TC_NUMBERS, facts["t_c_default"])},
         "eos": {"table": eos, "soft_over_hard_minus_1": deficits},
         "wall_seconds_per_run": cost,
         "contact_settings": {e: hard_vs_soft.contact_settings(scene_kinds(m))
