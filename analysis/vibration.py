@@ -59,7 +59,8 @@ def over_a_period(t: np.ndarray, values: np.ndarray, t0: float, omega: float) ->
     on t0 [T]: a vibrated bed's temperature swings several-fold with the
     floor's phase at omega = 22, so its value at one instant is the
     phase's, not the bed's. Frames are taken as samples; where the period
-    holds fewer than two of them, the series interpolated at t0. nan when t0 lies beyond the series."""
+    holds fewer than two of them, the series interpolated at t0. nan when
+    t0 lies beyond the series."""
     t, values = np.asarray(t, dtype=float), np.asarray(values, dtype=float)
     if not t[0] <= t0 <= t[-1]:
         return float("nan")

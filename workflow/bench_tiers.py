@@ -53,12 +53,14 @@ def job_seconds(tsv: Path) -> float | None:
         return None
 
 
-def profile(root: Path, runs: list[Path], figure_names: list[str]) -> dict:
+def profile(root: Path, runs: list[Path], figure_names: list[str],
+            core_seconds: float) -> dict:
     """Where a tier's time went: per run the engine's loop (its Loop time
     lines), the engine's start-up and shut-down (its wall time less the
     loop), the runner and Python around it (the job's time less the
     engine's); per figure its script; the sums, the ten longest runs, and
-    (`rows`, for the caller) every run's row."""
+    of the tier's `core_seconds` (wall seconds times cores) those no job
+    held: the order's loss, beside the jobs' own overheads."""
     rows = []
     for d in runs:
         record = json.loads((d / "done.json").read_text())
@@ -76,18 +78,19 @@ def profile(root: Path, runs: list[Path], figure_names: list[str]) -> dict:
                      "loop_core_seconds": loop * record.get("np", 1),
                      "np": record.get("np", 1)})
     figs = {name: job_seconds(root / ".timing" / f"figure_{name}.tsv") for name in figure_names}
+    figs = {k: v for k, v in figs.items() if v is not None}
+    jobs = sum((r["job_seconds"] or 0.0) * r["np"] for r in rows) + sum(figs.values())
     total = lambda key: round(sum(r[key] or 0.0 for r in rows), 1)  # noqa: E731
     return {"atom_steps": sum(r["atom_steps"] for r in rows),
             "loop_core_seconds": total("loop_core_seconds"),
             "atom_steps_by_scene": by_scene(rows),
             "loop_seconds": total("loop_seconds"), "startup_seconds": total("startup_seconds"),
             "runner_seconds": total("runner_seconds"),
-            "figure_seconds": {k: v for k, v in figs.items() if v is not None},
+            "figure_seconds": figs, "idle_core_seconds": round(core_seconds - jobs, 1),
             # every job's seconds: what workflow/scheduling.py orders the next build by
             "job_seconds_by_run": {r["run"]: r["job_seconds"] for r in rows
                                    if r["job_seconds"] is not None},
-            "longest_runs": sorted(rows, key=lambda r: -(r["job_seconds"] or 0))[:10],
-            "rows": rows}
+            "longest_runs": sorted(rows, key=lambda r: -(r["job_seconds"] or 0))[:10]}
 
 
 def by_scene(rows: list[dict]) -> dict:
@@ -149,12 +152,8 @@ def main(argv=None) -> int:
         new = sorted(runs_made(root) - before)
         totals = cost.totals(new)
         names = [f.name for f, _ in build.figure_targets([tier], {}, "figures")]
-        prof = profile(root, new, names)
         cores = build.machine_cores()
-        # the cores' seconds no job held: the order's loss, beside the jobs' own overheads
-        jobs = sum((r["job_seconds"] or 0.0) * r["np"] for r in prof.pop("rows")) + \
-            sum(prof["figure_seconds"].values())
-        prof["idle_core_seconds"] = round(wall * cores - jobs, 1)
+        prof = profile(root, new, names, wall * cores)
         rows.append({"tier": tier, "wall_seconds": round(wall, 1), "exit_status": done.returncode,
                      "runs_made": len(new), "engine_cpu_seconds": round(totals["engine_cpu_seconds"], 1),
                      "atom_steps": prof["atom_steps"],
