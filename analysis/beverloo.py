@@ -525,3 +525,28 @@ def law(holes: list[dict], g: float, D: float) -> dict:
             "linearised": linearised(a, W, W_err, n_b, g, D) if len(a) >= 2 else None,
             "velocity_scaling": (power_law_fit(a * D, v0, v0_err)
                                  if len(a) >= 3 and np.all(np.isfinite(v0)) else None)}
+
+
+def rate_ratios(baseline: list[dict], control: list[dict], level: float = 0.95) -> list[dict]:
+    """The control's flow rate over the baseline's at each hole both built
+    (`hole_summary` rows, matched by a_over_D). The baseline's error is the
+    larger of its blocked-window error and its seeds' scatter (W_err,
+    W_err_over_runs), the control's its W_err; the ratio's error adds the
+    two relative errors in quadrature, and it is resolved from 1 where its
+    normal `level` interval excludes 1. W in disks per unit time; the ratio
+    is dimensionless."""
+    from scipy import stats
+    z = stats.norm.ppf(0.5 + level / 2)
+    by_a = {h["a_over_D"]: h for h in baseline}
+    out = []
+    for c in control:
+        b = by_a.get(c["a_over_D"])
+        if b is None:
+            continue
+        b_err = max(b["W_err"], b.get("W_err_over_runs", 0.0))
+        r = c["W"] / b["W"]
+        r_err = r * float(np.hypot(c["W_err"] / c["W"], b_err / b["W"]))
+        out.append({"a_over_D": c["a_over_D"], "W_baseline": b["W"], "W_baseline_err": b_err,
+                    "W": c["W"], "W_err": c["W_err"], "ratio": r, "ratio_err": r_err,
+                    "resolved_from_1": bool(abs(r - 1.0) > z * r_err)})
+    return out

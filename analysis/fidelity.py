@@ -16,6 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 from . import drain, hopper, paper, settling, structure, trajectory, vibration
 
@@ -118,10 +119,25 @@ def collect(rundirs: list[Path]) -> dict:
     return out
 
 
+def deviation_interval(value: float, error: float, n_runs: int, ref: float,
+                       level: float = 0.95) -> tuple[float, float]:
+    """The interval of |ours / paper - 1| (dimensionless) at `level`: the
+    deviation of the mean `value` +- its `error` scaled by Student's t on
+    n_runs - 1 degrees of freedom (the normal quantile for one run, whose
+    error is the run's own)."""
+    k = (stats.t.ppf(0.5 + level / 2, n_runs - 1) if n_runs > 1
+         else stats.norm.ppf(0.5 + level / 2))
+    dev = abs(value / ref - 1.0)
+    half = k * error / abs(ref)
+    return float(dev - half), float(dev + half)
+
+
 def rows(ours: dict, diameters: list[float]) -> list[dict]:
     """One row per paper number we have: the paper's value and words, ours
     at each D, ours / the paper's, the pull (in units of our error), the
-    nearest D in value and whether it agrees there within two errors."""
+    nearest D in value and whether it agrees there within two errors, the
+    95% interval of |ours / paper - 1| at each D, and whether the nearest D
+    is resolved: its interval lies below every other D's."""
     out = []
     for key, (ref, where) in paper.table().items():
         if key not in ours:
@@ -131,11 +147,16 @@ def rows(ours: dict, diameters: list[float]) -> list[dict]:
                  (np.inf if v["value"] != ref else 0.0) for D, v in at.items()}
         best = min(at, key=lambda D: abs(at[D]["value"] - ref)
                    if np.isfinite(at[D]["value"]) else np.inf)
+        band = {D: deviation_interval(v["value"], v["error"], len(v["runs"]), ref)
+                for D, v in at.items()}
+        resolved = all(band[best][1] < band[D][0] for D in at if D != best)
         out.append({"number": key, "paper": ref, "paper_says": where,
                     "ours": {f"{D:g}": at[D] for D in at},
                     "ratio_to_paper": {f"{D:g}": at[D]["value"] / ref for D in at},
                     "pull": {f"{D:g}": pulls[D] for D in at}, "best_D": best,
-                    "consistent_at_best_D": bool(abs(pulls[best]) <= 2.0)})
+                    "consistent_at_best_D": bool(abs(pulls[best]) <= 2.0),
+                    "deviation_95": {f"{D:g}": list(band[D]) for D in at},
+                    "best_D_resolved": bool(resolved)})
     return out
 
 

@@ -457,3 +457,17 @@ def test_killed_silo_resumes(silo, tmp_path, engine):
     w_whole = beverloo.flow_rate(whole.exits.t, 0.1, t_run, 5)[0]
     w_resumed = beverloo.flow_rate(run.exits.t, 0.1, t_run, 5)[0]
     assert w_resumed == pytest.approx(w_whole, rel=0.15)
+
+
+def test_rate_ratios_take_the_larger_baseline_error_and_resolve_at_95_percent():
+    baseline = [{"a_over_D": 7.0, "W": 100.0, "W_err": 1.0, "W_err_over_runs": 4.0},
+                {"a_over_D": 14.0, "W": 200.0, "W_err": 2.0, "W_err_over_runs": 1.0}]
+    control = [{"a_over_D": 7.0, "W": 104.0, "W_err": 3.0},
+               {"a_over_D": 14.0, "W": 240.0, "W_err": 2.0},
+               {"a_over_D": 30.0, "W": 900.0, "W_err": 9.0}]   # no baseline: left out
+    r7, r14 = beverloo.rate_ratios(baseline, control)
+    assert r7["W_baseline_err"] == 4.0 and r14["W_baseline_err"] == 2.0
+    assert r7["ratio"] == pytest.approx(1.04)
+    assert r7["ratio_err"] == pytest.approx(1.04 * np.hypot(3 / 104, 4 / 100))
+    assert not r7["resolved_from_1"]          # 0.04 against 1.96 * 0.052
+    assert r14["resolved_from_1"] and r14["ratio"] == pytest.approx(1.2)

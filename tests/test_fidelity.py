@@ -1,0 +1,35 @@
+"""analysis.fidelity: which disk diameter D each paper number fits, and
+whether that nearest D is resolved from the others at 95%."""
+import pytest
+from scipy import stats
+
+from analysis import fidelity, paper
+
+
+def test_deviation_interval_uses_student_t_on_the_seeds():
+    # |1.1 / 1 - 1| = 0.1 with half-width t(0.975, 2) * 0.05
+    lo, hi = fidelity.deviation_interval(1.1, 0.05, 3, 1.0)
+    half = stats.t.ppf(0.975, 2) * 0.05
+    assert lo == pytest.approx(0.1 - half) and hi == pytest.approx(0.1 + half)
+    # one run: the normal quantile of the run's own error
+    lo1, hi1 = fidelity.deviation_interval(0.8, 0.01, 1, 1.0)
+    assert hi1 - lo1 == pytest.approx(2 * 1.959964 * 0.01, rel=1e-6)
+    assert (lo1 + hi1) / 2 == pytest.approx(0.2)
+
+
+def _ours(key, near, far):
+    """One paper number at two D: `near` and `far` as (value, error, runs)."""
+    return {key: {D: {"value": v, "error": e, "runs": [v] * n}
+                  for D, (v, e, n) in ((0.02, near), (0.03, far))}}
+
+
+def test_nearest_D_is_resolved_only_when_its_interval_lies_below_the_others():
+    key, (ref, _) = next(iter(paper.table().items()))
+    sharp = fidelity.rows(_ours(key, (ref * 1.01, ref * 0.001, 3),
+                                (ref * 1.30, ref * 0.001, 3)), [0.02, 0.03])[0]
+    assert sharp["best_D"] == 0.02 and sharp["best_D_resolved"]
+    # the same means with errors wide enough that the intervals overlap
+    blurred = fidelity.rows(_ours(key, (ref * 1.01, ref * 0.05, 3),
+                                  (ref * 1.30, ref * 0.05, 3)), [0.02, 0.03])[0]
+    assert blurred["best_D"] == 0.02 and not blurred["best_D_resolved"]
+    assert blurred["deviation_95"]["0.02"][1] > blurred["deviation_95"]["0.03"][0]
