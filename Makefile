@@ -24,6 +24,7 @@ STUDY    ?=#             a study config file (YAML): settings for the target
 DRY_RUN  ?=#             1: list the jobs a target would run, run none (0: run)
 OVERSUBSCRIBE ?=#        1: allow NP above this machine's cores
 PYTEST_ARGS ?=#          extra pytest arguments, e.g. -k contact
+TEST_WORKERS ?= auto#    pytest processes at once (pytest-xdist; auto: one a core)
 TIER_ORDER ?= figures studies beverloo#  the tiers `make bench-tiers` times
 export RUNS FIGURES EXECUTOR CORES STUDY DRY_RUN OVERSUBSCRIBE TIER_ORDER RUN
 
@@ -68,7 +69,7 @@ help:
 	@echo "line wins). Other than the defaults, a figure T goes to"
 	@echo "FIGURES/T/<settings>.png beside FIGURES/T.png."
 	@echo "Make's own: RUNS FIGURES EXECUTOR CORES STUDY DRY_RUN=1 OVERSUBSCRIBE=1"
-	@echo "PYTEST_ARGS TIER_ORDER"
+	@echo "PYTEST_ARGS TEST_WORKERS TIER_ORDER"
 
 # ---- installation ------------------------------------------------------------
 venv: $(VENV_OK)
@@ -104,8 +105,9 @@ bench-tiers: | $(VENV_OK) $(LIGGGHTS_OK)
 	$(PY) -m workflow.bench_tiers
 
 # ---- tests -------------------------------------------------------------------
+# a test file's tests share one worker (--dist loadfile): they share its beds
 test: $(VENV_OK) $(LIGGGHTS_OK)
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile $(PYTEST_ARGS)
 
 test-fast: $(VENV_OK)
 	$(PY) -m pytest -m "not engine" $(PYTEST_ARGS)
