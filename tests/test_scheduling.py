@@ -65,3 +65,26 @@ def test_a_malformed_record_orders_nothing(tmp_path):
         scheduling.recorded.cache_clear()
         scheduling._chains.cache_clear()
         assert scheduling.run_priority("settle", "default", path) == 0.0
+
+
+def test_a_failed_tier_orders_nothing(tmp_path):
+    """A build that failed timed only part of its runs: its seconds would
+    put the runs it never reached last."""
+    path = tmp_path / "bench_tiers.json"
+    path.write_text(json.dumps({"tiers": [{"tier": "figures", "exit_status": 1, "profile": {
+        "job_seconds_by_run": {SHORT: 19.0}, "figure_seconds": {"fig4": 4.0}}}]}))
+    assert scheduling.run_priority("hopper", "a~7", path) == 0.0
+    assert scheduling.figure_priority("fig4", path) == 0.0
+
+
+def test_a_failed_tier_keeps_the_completed_record(tmp_path):
+    from workflow import bench_tiers
+    stem = tmp_path / "bench_tiers"
+    done = {"tier": "figures", "exit_status": 0, "wall_seconds": 611.0}
+    bench_tiers.save(stem, [done])
+    bench_tiers.save(stem, [{"tier": "figures", "exit_status": 1, "wall_seconds": 28.3}])
+    assert json.loads(stem.with_suffix(".json").read_text())["tiers"] == [done]
+    # a completed build replaces it
+    again = {**done, "wall_seconds": 600.0}
+    bench_tiers.save(stem, [again])
+    assert json.loads(stem.with_suffix(".json").read_text())["tiers"] == [again]

@@ -110,13 +110,21 @@ def tier_runs(tier: str) -> list:
 
 def save(stem: Path, rows: list[dict]) -> None:
     """Write the tiers timed so far into STEM.json atomically, keeping the
-    rows of tiers not timed in this run."""
+    rows of tiers not timed in this run, and a completed tier's row where
+    this run's build of it failed (its times are a partial build's, and the
+    next build orders its jobs by the record: workflow/scheduling.py)."""
     stem.parent.mkdir(parents=True, exist_ok=True)
     target = stem.with_suffix(".json")
     order = [t for t in build.TIER_TARGETS if t != "all"]
-    timed = {r["tier"] for r in rows}
     if target.exists():
-        rows = [r for r in json.loads(target.read_text())["tiers"] if r["tier"] not in timed] + rows
+        kept = {r["tier"]: r for r in json.loads(target.read_text())["tiers"]}
+        for r in rows:
+            if r["exit_status"] != 0 and kept.get(r["tier"], {}).get("exit_status") == 0:
+                print(f"bench_tiers: {r['tier']} failed: {target} keeps its completed "
+                      "timing", file=sys.stderr)
+            else:
+                kept[r["tier"]] = r
+        rows = list(kept.values())
     rows = sorted(rows, key=lambda r: order.index(r["tier"]) if r["tier"] in order else len(order))
     tmp = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
     tmp.write_text(json.dumps(plain({"cores": build.machine_cores(), "tiers": rows,

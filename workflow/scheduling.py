@@ -37,11 +37,14 @@ RECORD = REPO / "figures" / "bench_tiers.json"
 @lru_cache(maxsize=None)
 def recorded(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
     """The job seconds of every run ("SCENE/NAME") and figure script
-    (figure name) the record holds; empty where it holds none or cannot
-    be read (an order is a hint: a missing record is no error)."""
+    (figure name) the record holds, from the tiers whose build completed
+    (a failed one timed only part of its runs); empty where it holds none
+    or cannot be read (an order is a hint: a missing record is no error)."""
     runs, figs = {}, {}
     try:
         for tier in json.loads(path.read_text())["tiers"]:
+            if tier.get("exit_status", 0) != 0:
+                continue
             prof = tier.get("profile") or {}
             runs.update({str(k): float(v) for k, v in (prof.get("job_seconds_by_run") or {}).items()})
             figs.update({str(k): float(v) for k, v in (prof.get("figure_seconds") or {}).items()})
