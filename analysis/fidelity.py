@@ -160,20 +160,34 @@ def rows(ours: dict, diameters: list[float]) -> list[dict]:
     return out
 
 
-def group_fits(table: list[dict], diameters: list[float]) -> dict:
+def group_fits(table: list[dict], diameters: list[float], level: float = 0.95) -> dict:
     """Per scene (paper.GROUPS): the mean |ours / paper - 1| of its numbers
-    at each D, the D where it is least, and the numbers whose own nearest D
-    is that one."""
+    at each D with its standard error (each number's error over |paper|,
+    added in quadrature over the numbers, which rest on separate runs), the
+    D where it is least, whether that D is resolved (its mean below every
+    other D's by more than the normal `level` interval of the difference,
+    the D's runs being separate), and the numbers whose own nearest D is
+    that one. Dimensionless."""
+    z = stats.norm.ppf(0.5 + level / 2)
     by_name = {r["number"]: r for r in table}
     out = {}
     for scene, names in paper.GROUPS.items():
         mine = [by_name[n] for n in names if n in by_name]
         if not mine:
             continue
-        dev = {f"{D:g}": float(np.nanmean([abs(r["ratio_to_paper"][f"{D:g}"] - 1)
-                                            for r in mine])) for D in diameters}
-        best = min(dev, key=dev.get)
+        dev, err = {}, {}
+        for D in diameters:
+            key = f"{D:g}"
+            ok = [r for r in mine if np.isfinite(r["ratio_to_paper"][key])]
+            dev[key] = float(np.mean([abs(r["ratio_to_paper"][key] - 1) for r in ok])) if ok \
+                else float("nan")
+            err[key] = float(np.sqrt(sum((r["ours"][key]["error"] / abs(r["paper"])) ** 2
+                                         for r in ok)) / len(ok)) if ok else float("nan")
+        best = min(dev, key=lambda k: dev[k] if np.isfinite(dev[k]) else np.inf)
+        resolved = all(dev[k] - dev[best] > z * np.hypot(err[k], err[best])
+                       for k in dev if k != best)
         out[scene] = {"numbers": [r["number"] for r in mine], "mean_abs_deviation": dev,
-                      "best_D": float(best),
+                      "mean_abs_deviation_err": err, "best_D": float(best),
+                      "best_D_resolved": bool(resolved),
                       "agreeing": [r["number"] for r in mine if f"{r['best_D']:g}" == best]}
     return out

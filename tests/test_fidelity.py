@@ -33,3 +33,25 @@ def test_nearest_D_is_resolved_only_when_its_interval_lies_below_the_others():
                                   (ref * 1.30, ref * 0.05, 3)), [0.02, 0.03])[0]
     assert blurred["best_D"] == 0.02 and not blurred["best_D_resolved"]
     assert blurred["deviation_95"]["0.02"][1] > blurred["deviation_95"]["0.03"][0]
+
+
+def test_a_scenes_best_D_carries_its_error_and_resolution():
+    names = paper.GROUPS["settling"]
+    table = paper.table()
+    ours = {}
+    for key in names:
+        ref = table[key][0]
+        ours[key] = {0.02: {"value": ref * 1.2, "error": abs(ref) * 0.01, "runs": [0, 0]},
+                     0.03: {"value": ref * 1.02, "error": abs(ref) * 0.01, "runs": [0, 0]}}
+    rows = fidelity.rows(ours, [0.02, 0.03])
+    g = fidelity.group_fits(rows, [0.02, 0.03])["settling"]
+    n = len(names)
+    assert g["mean_abs_deviation"]["0.03"] == pytest.approx(0.02)
+    assert g["mean_abs_deviation_err"]["0.03"] == pytest.approx(0.01 * n ** 0.5 / n)
+    assert g["best_D"] == 0.03 and g["best_D_resolved"]
+    # errors as large as the gap leave it unresolved
+    for key in names:
+        for D in (0.02, 0.03):
+            ours[key][D]["error"] = abs(table[key][0]) * 0.3
+    g = fidelity.group_fits(fidelity.rows(ours, [0.02, 0.03]), [0.02, 0.03])["settling"]
+    assert g["best_D"] == 0.03 and not g["best_D_resolved"]
