@@ -1,17 +1,23 @@
 """decks/lammps/wall_band.in: the LAMMPS walls of the hopper and the silo
 are offered only the disks near them (the band taken at every exit check).
 The band must change nothing: the same runs with the walls offered every
-disk in play (wall_group inplay, the silo's overlap monitor over all disks)
-write the same bytes; and a run whose disks outrun the band's speed bound
-is refused, not run on with missed contacts."""
+disk in play (wall_group inplay, the overlap monitor over all disks) write
+the same trajectories and exits, byte for byte, and the same overlaps to
+round-off (the monitor's max rounds to the precision of its smaller terms,
+which the band changes: 1e-16 L); and a run whose disks outrun the band's
+speed bound is refused, not run on with missed contacts."""
 import subprocess
 
+import numpy as np
 import pytest
 
 from conftest import REPO, SETTLED_D
 from workflow import run as runner
 
-OUTPUTS = ("exits.dump", "traj.dump", "overlap.txt", "outlet.dump", "silo.txt")
+OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt")
+# the overlap monitor's round-off [L]: a few units in the last place of the
+# box's lengths
+OVERLAP_ROUND_OFF = 1e-15
 EVERY_DISK = {"wall_group": "inplay", "overlap_wall_group": "all"}
 
 
@@ -25,23 +31,30 @@ def engine(deck, where, **variables):
     return done.returncode, done.stdout + done.stderr
 
 
-def same_bytes_with_and_without_band(tmp_path, deck, **variables):
+def same_bytes_with_and_without_band(tmp_path, deck, n_disks, **variables):
     out = {}
     for name, extra in (("band", {}), ("every_disk", EVERY_DISK)):
         status, text = engine(deck, tmp_path / name, **variables, **extra)
         assert status == 0, text[-2000:]
+        (tmp_path / f"{name}.log").write_text(text)
         out[name] = text
     # the band held fewer disks than the scene: it was in use
     held = [int(line.split()[0]) for line in out["band"].splitlines()
             if line.endswith("atoms in group near_walls")]
-    assert held and max(held) < 0.5 * variables.get("N", 900)
+    assert held and max(held) < 0.5 * n_disks
     compared = 0
     for name in OUTPUTS:
         if (tmp_path / "band" / name).exists():
             assert (tmp_path / "band" / name).read_bytes() == \
                 (tmp_path / "every_disk" / name).read_bytes(), name
             compared += 1
-    assert compared >= 3
+    assert compared >= 2
+    band, every = (np.loadtxt(tmp_path / n / "overlap.txt") for n in ("band", "every_disk"))
+    assert band.shape == every.shape and len(band) > 10
+    assert np.array_equal(band[:, :2], every[:, :2])          # the time, disk-disk
+    assert np.abs(band[:, 2] - every[:, 2]).max() <= OVERLAP_ROUND_OFF
+    assert every[:, 2].max() > 1e3 * OVERLAP_ROUND_OFF       # disks did touch the walls
+    return tmp_path / "band"
 
 
 @pytest.mark.parametrize("friction", [{}, {"mu": 0.5, "mu_wall": 0.5}],
@@ -50,14 +63,28 @@ def test_the_band_changes_no_hopper_output(settled_bed, tmp_path, friction):
     """Frictionless (the paper's rule) and with Coulomb friction, whose wall
     contacts keep a history the band must not cut."""
     bed = settled_bed("lammps") / "bed.data"
-    same_bytes_with_and_without_band(tmp_path, "hopper.in", bed=bed, D=SETTLED_D, t_max=0.2, **friction)
+    same_bytes_with_and_without_band(tmp_path, "hopper.in", 900, bed=bed, D=SETTLED_D, t_max=0.2,
+                                     **friction)
 
 
 def test_the_band_changes_no_silo_output(tmp_path):
     """The silo feeds new disks at its top between checks: the band is taken
     after the feed; its overlap monitor reduces over the band."""
-    same_bytes_with_and_without_band(tmp_path, "silo.in", N=1000, width=25, a=10,
-                                     t_run=0.05, overlap_every=4)
+    band = same_bytes_with_and_without_band(tmp_path, "silo.in", 1000, N=1000, width=25, a=10,
+                                            t_run=0.15, overlap_every=4)
+    rows_fed = np.loadtxt(band / "silo.txt")[:, 5]
+    assert rows_fed[-1] >= 1                                  # the feed ran
+
+
+def test_the_band_changes_no_jammed_and_tapped_hopper(settled_bed, tmp_path):
+    """A 2 D hole with friction jams; the tap that restarts it runs its own
+    chunks (discharge.in's stir loop), each followed by the band's check
+    and update."""
+    bed = settled_bed("lammps", side=20) / "bed.data"
+    band = same_bytes_with_and_without_band(tmp_path, "hopper.in", 400, bed=bed, D=SETTLED_D,
+                                            a=2, mu=0.5, mu_wall=0.5, n_stirs=1, t_max=0.8,
+                                            t_quiet=0.1)
+    assert "HOPPER JAM" in (band.parent / "band.log").read_text()
 
 
 def test_disks_faster_than_the_speed_bound_are_refused(settled_bed, tmp_path):
