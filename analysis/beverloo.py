@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .results import coverage_factor
 from .settling import read_columns
 from .trajectory import DataError, TextDump, read_text_dump
 
@@ -535,8 +536,7 @@ def rate_ratios(baseline: list[dict], control: list[dict], level: float = 0.95) 
     two relative errors in quadrature, and it is resolved from 1 where its
     normal `level` interval excludes 1. W in disks per unit time; the ratio
     is dimensionless."""
-    from scipy import stats
-    z = stats.norm.ppf(0.5 + level / 2)
+    z = coverage_factor(level)
     by_a = {h["a_over_D"]: h for h in baseline}
     out = []
     for c in control:

@@ -16,9 +16,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
-from . import drain, hopper, paper, settling, structure, trajectory, vibration
+from . import drain, hopper, paper, results, settling, structure, trajectory, vibration
 
 
 def settle_numbers(d: Path) -> dict:
@@ -125,8 +124,7 @@ def deviation_interval(value: float, error: float, n_runs: int, ref: float,
     deviation of the mean `value` +- its `error` scaled by Student's t on
     n_runs - 1 degrees of freedom (the normal quantile for one run, whose
     error is the run's own)."""
-    k = (stats.t.ppf(0.5 + level / 2, n_runs - 1) if n_runs > 1
-         else stats.norm.ppf(0.5 + level / 2))
+    k = results.coverage_factor(level, n_runs - 1 if n_runs > 1 else None)
     dev = abs(value / ref - 1.0)
     half = k * error / abs(ref)
     return float(dev - half), float(dev + half)
@@ -168,7 +166,7 @@ def group_fits(table: list[dict], diameters: list[float], level: float = 0.95) -
     other D's by more than the normal `level` interval of the difference,
     the D's runs being separate), and the numbers whose own nearest D is
     that one. Dimensionless."""
-    z = stats.norm.ppf(0.5 + level / 2)
+    z = results.coverage_factor(level)
     by_name = {r["number"]: r for r in table}
     out = {}
     for scene, names in paper.GROUPS.items():

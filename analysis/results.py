@@ -45,6 +45,15 @@ def ensemble(rows: list[dict], keys) -> dict:
     return out
 
 
+def coverage_factor(level: float = 0.95, dof: float | None = None) -> float:
+    """The factor on a standard error that gives a two-sided interval at
+    `level`: Student's t on `dof` degrees of freedom, or the normal quantile
+    where dof is None (an error from many samples, such as a run's blocks)."""
+    from scipy import stats
+    q = 0.5 + level / 2
+    return float(stats.norm.ppf(q) if dof is None else stats.t.ppf(q, dof))
+
+
 def mean_interval(values, level: float = 0.95) -> dict:
     """The mean of independent values, its standard error and its
     Student-t confidence interval at `level` (non-finite values left out;

@@ -91,14 +91,17 @@ def settled_bed(shared_scene):
 
 @pytest.fixture
 def raw_engine(tmp_path):
-    """raw_engine(deck, engine, **variables) -> (exit status, output): the
-    engine started on a deck as a user would start it by hand, with none of
-    the runner's checks, to test the decks' own guards."""
-    def _raw(deck, engine, **variables):
+    """raw_engine(deck, engine, cwd=None, **variables) -> (exit status,
+    output): the engine started on a deck as a user would start it by hand,
+    with none of the runner's checks, to test the decks' own guards; in
+    this test's directory, or in `cwd` (made here) to keep runs apart."""
+    def _raw(deck, engine, cwd=None, **variables):
+        if cwd is not None:
+            cwd.mkdir(parents=True)
         cmd, env = runner.engine_command(engine, 1, REPO / "decks" / deck,
                                          {k: str(v) for k, v in variables.items()})
-        out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True,
-                             timeout=300)
+        out = subprocess.run(cmd, cwd=cwd or tmp_path, env=env, capture_output=True,
+                             text=True, timeout=300)
         return out.returncode, out.stdout + out.stderr
     return _raw
 

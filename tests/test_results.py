@@ -53,3 +53,11 @@ def test_a_collapse_is_read_from_its_failure():
            "disk 88 (with disk 84) had 1000 consecutive collisions")
     assert stability.collapse_time(msg) == pytest.approx(0.153009392028)
     assert np.isnan(stability.collapse_time("ERROR: event limit: max_events = 10"))
+
+
+def test_coverage_factor_is_students_t_or_the_normal_quantile():
+    # tabulated: t(0.975; 2) = 4.303, t(0.975; 10) = 2.228, z(0.975) = 1.960
+    assert results.coverage_factor(0.95, 2) == pytest.approx(4.303, abs=5e-4)
+    assert results.coverage_factor(0.95, 10) == pytest.approx(2.228, abs=5e-4)
+    assert results.coverage_factor(0.95) == pytest.approx(1.960, abs=5e-4)
+    assert results.coverage_factor(0.90) == pytest.approx(1.645, abs=5e-4)

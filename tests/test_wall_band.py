@@ -6,13 +6,10 @@ the same trajectories and exits, byte for byte, and the same overlaps to
 round-off (the monitor's max rounds to the precision of its smaller terms,
 which the band changes: 1e-16 L); and a run whose disks outrun the band's
 speed bound is refused, not run on with missed contacts."""
-import subprocess
-
 import numpy as np
 import pytest
 
-from conftest import REPO, SETTLED_D
-from workflow import run as runner
+from conftest import SETTLED_D
 
 OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt")
 # the overlap monitor's round-off [L]: a few units in the last place of the
@@ -21,20 +18,10 @@ OVERLAP_ROUND_OFF = 1e-15
 EVERY_DISK = {"wall_group": "inplay", "overlap_wall_group": "all"}
 
 
-def engine(deck, where, **variables):
-    """(exit status, output) of LAMMPS on decks/`deck` run in `where`."""
-    where.mkdir(parents=True)
-    cmd, env = runner.engine_command("lammps", 1, REPO / "decks" / deck,
-                                     {k: str(v) for k, v in variables.items()})
-    done = subprocess.run(cmd, cwd=where, env=env, capture_output=True, text=True,
-                          timeout=300)
-    return done.returncode, done.stdout + done.stderr
-
-
-def same_bytes_with_and_without_band(tmp_path, deck, n_disks, **variables):
+def same_bytes_with_and_without_band(raw_engine, tmp_path, deck, n_disks, **variables):
     out = {}
     for name, extra in (("band", {}), ("every_disk", EVERY_DISK)):
-        status, text = engine(deck, tmp_path / name, **variables, **extra)
+        status, text = raw_engine(deck, "lammps", cwd=tmp_path / name, **variables, **extra)
         assert status == 0, text[-2000:]
         (tmp_path / f"{name}.log").write_text(text)
         out[name] = text
@@ -59,38 +46,38 @@ def same_bytes_with_and_without_band(tmp_path, deck, n_disks, **variables):
 
 @pytest.mark.parametrize("friction", [{}, {"mu": 0.5, "mu_wall": 0.5}],
                          ids=["papers_rule", "coulomb"])
-def test_the_band_changes_no_hopper_output(settled_bed, tmp_path, friction):
+def test_the_band_changes_no_hopper_output(raw_engine, settled_bed, tmp_path, friction):
     """Frictionless (the paper's rule) and with Coulomb friction, whose wall
     contacts keep a history the band must not cut."""
     bed = settled_bed("lammps") / "bed.data"
-    same_bytes_with_and_without_band(tmp_path, "hopper.in", 900, bed=bed, D=SETTLED_D, t_max=0.2,
-                                     **friction)
+    same_bytes_with_and_without_band(raw_engine, tmp_path, "hopper.in", 900, bed=bed,
+                                     D=SETTLED_D, t_max=0.2, **friction)
 
 
-def test_the_band_changes_no_silo_output(tmp_path):
+def test_the_band_changes_no_silo_output(raw_engine, tmp_path):
     """The silo feeds new disks at its top between checks: the band is taken
     after the feed; its overlap monitor reduces over the band."""
-    band = same_bytes_with_and_without_band(tmp_path, "silo.in", 1000, N=1000, width=25, a=10,
-                                            t_run=0.15, overlap_every=4)
+    band = same_bytes_with_and_without_band(raw_engine, tmp_path, "silo.in", 1000, N=1000,
+                                            width=25, a=10, t_run=0.15, overlap_every=4)
     rows_fed = np.loadtxt(band / "silo.txt")[:, 5]
     assert rows_fed[-1] >= 1                                  # the feed ran
 
 
-def test_the_band_changes_no_jammed_and_tapped_hopper(settled_bed, tmp_path):
+def test_the_band_changes_no_jammed_and_tapped_hopper(raw_engine, settled_bed, tmp_path):
     """A 2 D hole with friction jams; the tap that restarts it runs its own
     chunks (discharge.in's stir loop), each followed by the band's check
     and update."""
     bed = settled_bed("lammps", side=20) / "bed.data"
-    band = same_bytes_with_and_without_band(tmp_path, "hopper.in", 400, bed=bed, D=SETTLED_D,
-                                            a=2, mu=0.5, mu_wall=0.5, n_stirs=1, t_max=0.8,
-                                            t_quiet=0.1)
+    band = same_bytes_with_and_without_band(raw_engine, tmp_path, "hopper.in", 400, bed=bed,
+                                            D=SETTLED_D, a=2, mu=0.5, mu_wall=0.5, n_stirs=1,
+                                            t_max=0.8, t_quiet=0.1)
     assert "HOPPER JAM" in (band.parent / "band.log").read_text()
 
 
-def test_disks_faster_than_the_speed_bound_are_refused(settled_bed, tmp_path):
+def test_disks_faster_than_the_speed_bound_are_refused(raw_engine, settled_bed):
     """With vmax far below the speeds of the discharge the band's margin
     (2 vmax exit_every dt) is outrun: the check after the run refuses."""
     bed = settled_bed("lammps") / "bed.data"
-    status, text = engine("hopper.in", tmp_path / "r", bed=bed, D=SETTLED_D, t_max=0.3, vmax=0.5)
+    status, text = raw_engine("hopper.in", "lammps", bed=bed, D=SETTLED_D, t_max=0.3, vmax=0.5)
     assert status == 2
     assert "came within reach of a wall from outside the wall band" in text

@@ -33,6 +33,7 @@ from pathlib import Path
 import jinja2
 
 from analysis.beverloo import rate_ratios as beverloo_rate_ratios
+from analysis.results import coverage_factor
 from workflow import figures, probes, schema
 from workflow import run
 
@@ -110,16 +111,14 @@ def deck_guards() -> list[tuple[str, str]]:
 def t95(n: int) -> float:
     """The factor on a standard error over n runs that gives a two-sided
     95% interval (Student's t on n - 1 degrees of freedom)."""
-    from scipy import stats
-    return float(stats.t.ppf(0.975, n - 1)) if n > 1 else float("inf")
+    return coverage_factor(0.95, n - 1) if n > 1 else float("inf")
 
 
 def z95() -> float:
     """The factor on a standard error that gives a two-sided 95% interval
     of a normal variate (an error from many samples, such as a run's
     blocks)."""
-    from scipy import stats
-    return float(stats.norm.ppf(0.975))
+    return coverage_factor(0.95)
 
 
 def environment(fig: dict | None = None) -> jinja2.Environment:
