@@ -17,7 +17,6 @@ import pytest
 from analysis import collision, contact, cost, trajectory
 from workflow import schema
 from scripts import bench
-from conftest import ENGINES
 
 COPIES = 16
 
@@ -83,13 +82,20 @@ def test_chute_refuses_liggghts(run_scene, raw_engine):
     assert status != 0 and "decks/chute.in is LAMMPS only" in out
 
 
-@pytest.mark.parametrize("engine", ENGINES)
-def test_the_exit_loop_prints_its_timing_only_when_asked(shared_scene, engine):
-    """loop_timing 1 ends every run of the hopper's exit loop with the
-    engine's timing table, which the benchmark sums; 0 prints none. The
-    discharge is the same either way: the same disks leave at the same
-    steps, the same frames are written."""
-    runs = {flag: shared_scene("hopper", engine, t_max=0.02, loop_timing=flag) for flag in (0, 1)}
+@pytest.mark.parametrize("scene, engine, inputs, outputs", [
+    ("hopper", "lammps", {"t_max": 0.02}, ("exits.dump", "traj.dump")),
+    ("hopper", "liggghts", {"t_max": 0.02}, ("exits.dump", "traj.dump")),
+    # LAMMPS runs a vibrated bed in parts of band_every steps (its walls' band)
+    ("vibrate", "lammps", {"A_D": 0.1, "omega": 3000, "kT_start": 1.4, "t_run": 0.01},
+     ("vibrate.txt", "traj.dump")),
+], ids=["hopper-lammps", "hopper-liggghts", "vibrate-lammps"])
+def test_short_runs_print_their_timing_only_when_asked(shared_scene, scene, engine, inputs,
+                                                        outputs):
+    """loop_timing 1 ends every short run (the hopper's exit loop, the parts
+    of a vibrated bed's run) with the engine's timing table, which the
+    benchmark sums; 0 prints none. The run is the same either way: the same
+    disks leave at the same steps, the same frames are written."""
+    runs = {flag: shared_scene(scene, engine, loop_timing=flag, **inputs) for flag in (0, 1)}
     logs = {flag: (r / "screen.log").read_text(errors="replace") for flag, r in runs.items()}
     chunks = {flag: len(re.findall(r"Loop time of \S+ on \d+ procs for [1-9]\d* steps", text))
               for flag, text in logs.items()}
@@ -98,7 +104,7 @@ def test_the_exit_loop_prints_its_timing_only_when_asked(shared_scene, engine):
     profile = bench.breakdown(runs[1])
     table_rows = len(re.findall(r"^Pair\s*[|t]", logs[1], flags=re.M))
     assert table_rows == chunks[1] and profile["Pair"] > 0
-    for name in ("exits.dump", "traj.dump"):
+    for name in outputs:
         assert (runs[0] / name).read_bytes() == (runs[1] / name).read_bytes()
 
 

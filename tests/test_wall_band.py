@@ -1,5 +1,6 @@
-"""decks/lammps/wall_band.in: the LAMMPS walls of the hopper and the silo
-are offered only the disks near them (the band taken at every exit check).
+"""decks/lammps/wall_band.in: the LAMMPS walls of the hopper, the silo and
+the vibrated beds are offered only the disks near them (the band taken at
+every exit check, or every band_every steps: lammps/wall_band_run.in).
 The band must change nothing: the same runs with the walls offered every
 disk in play (wall_group inplay, the overlap monitor over all disks) write
 the same trajectories and exits, byte for byte, and the same overlaps to
@@ -11,7 +12,7 @@ import pytest
 
 from conftest import SETTLED_D
 
-OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt")
+OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt", "vibrate.txt", "contacts.dump")
 # the overlap monitor's round-off [L]: a few units in the last place of the
 # box's lengths
 OVERLAP_ROUND_OFF = 1e-15
@@ -72,6 +73,21 @@ def test_the_band_changes_no_jammed_and_tapped_hopper(raw_engine, settled_bed, t
                                             D=SETTLED_D, a=2, mu=0.5, mu_wall=0.5, n_stirs=1,
                                             t_max=0.8, t_quiet=0.1)
     assert "HOPPER JAM" in (band.parent / "band.log").read_text()
+
+
+@pytest.mark.parametrize("floor", [
+    {"floor": "stationary", "a": 5},   # the paper's floor with its hole, the catch floor below
+    {"floor": "moving"},               # the band reaches from the floor's highest, 2 A
+], ids=["stationary_with_hole", "moving"])
+def test_the_band_changes_no_vibrated_bed_output(raw_engine, settled_bed, tmp_path, floor):
+    """The vibrated beds have no exit checks: their runs go in parts of
+    band_every steps, the band checked and taken again between two, through
+    the contact window's dump too (fig 7's hot bed at omega = 3000)."""
+    bed = settled_bed("lammps") / "bed.data"
+    band = same_bytes_with_and_without_band(
+        raw_engine, tmp_path, "vibrate.in", 900, bed=bed, D=SETTLED_D, A_D=0.2, omega=3000,
+        kT_start=1.4, H=1.5, t_run=0.03, contacts_window=0.01, overlap_every=20, **floor)
+    assert (band / "contacts.dump").stat().st_size > 0
 
 
 def test_disks_faster_than_the_speed_bound_are_refused(raw_engine, settled_bed):
