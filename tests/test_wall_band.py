@@ -1,5 +1,5 @@
-"""decks/lammps/wall_band.in: the LAMMPS walls of the hopper, the silo and
-the vibrated beds are offered only the disks near them (the band taken at
+"""decks/lammps/wall_band.in: the LAMMPS walls of the hopper, the silo, the
+settling bed and the vibrated beds are offered only the disks near them (the band taken at
 every exit check, or every band_every steps: lammps/wall_band_run.in).
 The band must change nothing: the same runs with the walls offered every
 disk in play (wall_group inplay, the overlap monitor over all disks) write
@@ -12,7 +12,8 @@ import pytest
 
 from conftest import SETTLED_D
 
-OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt", "vibrate.txt", "contacts.dump")
+OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt", "vibrate.txt", "contacts.dump",
+           "energy.txt", "bed.data")
 # the overlap monitor's round-off [L]: a few units in the last place of the
 # box's lengths
 OVERLAP_ROUND_OFF = 1e-15
@@ -88,6 +89,15 @@ def test_the_band_changes_no_vibrated_bed_output(raw_engine, settled_bed, tmp_pa
         raw_engine, tmp_path, "vibrate.in", 900, bed=bed, D=SETTLED_D, A_D=0.2, omega=3000,
         kT_start=1.4, H=1.5, t_run=0.03, contacts_window=0.01, overlap_every=20, **floor)
     assert (band / "contacts.dump").stat().st_size > 0
+
+
+def test_the_band_changes_no_settling_output(raw_engine, tmp_path):
+    """The settling bed's frames run in parts of band_every steps; the
+    lattice falls from the lid onto the floor, through the bands of all
+    four walls."""
+    band = same_bytes_with_and_without_band(raw_engine, tmp_path, "settle.in", 900, D=SETTLED_D,
+                                            t_max=0.3, overlap_every=200)
+    assert "SETTLE RESULT" in (band.parent / "band.log").read_text()
 
 
 def test_disks_faster_than_the_speed_bound_are_refused(raw_engine, settled_bed):

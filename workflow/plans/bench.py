@@ -16,21 +16,23 @@ from workflow.figures import ALL_PINNED, Figure, Plan
 from workflow.plans import models
 
 RANKS = (1, 2)
-# the exit loops and the vibrated beds' parts of a run print their timing
-# tables (loop_timing): the profile of a scene below the goal
+# the exit loops and the settling and vibrated beds' parts of a run print
+# their timing tables (loop_timing): the profile of a scene below the goal
 SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "loop_timing": 1}
 CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
 CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
 HOPPER = {"a": 10, "t_max": 0.3, "loop_timing": 1}
+SETTLE = {"loop_timing": 1}
 VIBRATE = {"A_D": 0.1, "omega": 3000, "t_run": 0.05, "kT_start": 1.4, "e": 0.97, "loop_timing": 1}
 EDMD_DENSE = {"engine": "edmd", "side": 30, "eta": 0.65, "t_run": 3, "frames_per_t": 1}
 EDMD_DILUTE = {"engine": "edmd", "side": 30, "eta": 0.05, "t_run": 30, "samples_per_t": 20,
                "frames_per_t": 1}
 CONFIGURATIONS = (   # (scene, label, inputs, ranks)
-    ("settle", "LAMMPS gran/hooke, the paper's rule", {}, RANKS),
-    ("settle", "LAMMPS granular, the paper's rule", {"lammps_pair": "granular"}, (1,)),
-    ("settle", "LIGGGHTS hooke/stiffness, the paper's rule", {"engine": "liggghts"}, (1,)),
+    ("settle", "LAMMPS gran/hooke, the paper's rule", SETTLE, RANKS),
+    ("settle", "LAMMPS granular, the paper's rule", {**SETTLE, "lammps_pair": "granular"}, (1,)),
+    ("settle", "LIGGGHTS hooke/stiffness, the paper's rule", {**SETTLE, "engine": "liggghts"},
+     (1,)),
     ("hopper", "hopper, the paper's rule", HOPPER, (1,)),
     ("hopper", "hopper, frictionless", {**HOPPER, "e_t": 1}, (1,)),
     ("hopper", "hopper, Coulomb friction", {**HOPPER, **models.inputs("coulomb")}, (1,)),

@@ -1,0 +1,53 @@
+"""decks/fluid_hopper.in, the Lennard-Jones liquid of fig 1a draining
+through its floor: every atom is counted, and the neighbour lists of the
+atoms in play alone (lammps/neigh_include.in, which keeps the parked atoms
+out of the lists' build) drain the liquid as the lists of every atom do.
+
+The two do not give the same bytes (the lists' group comes first in the
+atom order, so the forces are summed in another order and the drain's
+round-off grows apart from the first exits on): they are two samples of one
+drain. Measured on this small pool (792 atoms, 30 x 40 sigma, a = 10,
+t = 40 tau after 10 tau at T): n_out over six velocity seeds was
+509 497 495 501 495 505 with every atom listed and 510 485 498 493 494 492
+with the atoms in play alone, a spread of 5-6 atoms either way. An atom in
+play left out of the lists would fall through the liquid; its drain would
+lose most of its 792 atoms."""
+import numpy as np
+
+from analysis import hopper
+
+POOL = {"L": 30, "H": 40, "t_eq": 10, "t_max": 40}
+SEEDS = (15485863, 32452843, 49979687)
+# three seeds' means differ by about 6/sqrt(3) * sqrt(2) = 5 atoms from
+# noise alone: the bound is three times that
+N_OUT_MEANS_AGREE = 15
+
+
+def drain(raw_engine, tmp_path, neigh_include, seed):
+    status, text = raw_engine("fluid_hopper.in", "lammps", cwd=tmp_path / f"{neigh_include}_{seed}",
+                              neigh_include=neigh_include, seed=seed, **POOL)
+    assert status == 0, text[-2000:]
+    result = [line.split() for line in text.splitlines() if line.startswith("HOPPER RESULT")]
+    assert len(result) == 1
+    words = result[0]
+    n_out, n_in = int(words[words.index("n_out") + 1]), int(words[words.index("n_in") + 1])
+    exits = hopper.read_exit_log(tmp_path / f"{neigh_include}_{seed}" / "exits.dump")
+    return n_out, n_in, exits
+
+
+def test_the_liquid_drains_the_same_with_the_parked_atoms_left_out_of_the_lists(
+        raw_engine, tmp_path):
+    n_out = {}
+    for neigh_include in (0, 1):
+        counts = []
+        for seed in SEEDS:
+            out, left, exits = drain(raw_engine, tmp_path, neigh_include, seed)
+            # every atom counted: each exit logged once, the rest in play
+            assert len(exits) == out and len(np.unique(exits[:, 1])) == out
+            assert out + left == 792
+            assert np.median(exits[:, 5]) < 0                # falling when logged (a
+            # thermal atom may be rising)
+            counts.append(out)
+        n_out[neigh_include] = np.mean(counts)
+    assert 300 < n_out[0] < 700                              # a drain, not an empty box
+    assert abs(n_out[1] - n_out[0]) <= N_OUT_MEANS_AGREE
