@@ -31,6 +31,12 @@ def same_bytes_with_and_without_band(raw_engine, tmp_path, deck, n_disks, **vari
     held = [int(line.split()[0]) for line in out["band"].splitlines()
             if line.endswith("atoms in group near_walls")]
     assert held and max(held) < 0.5 * n_disks
+    # parked disks (in group inplay too, far below the floor) are never in it
+    # (with half the disks parked, the band would outgrow the disks in play)
+    ended = [line.split() for line in out["band"].splitlines()
+             if line.startswith("HOPPER RESULT")]
+    if ended:
+        assert held[-1] <= int(ended[-1][ended[-1].index("n_in") + 1])
     compared = 0
     for name in OUTPUTS:
         if (tmp_path / "band" / name).exists():
@@ -52,8 +58,9 @@ def test_the_band_changes_no_hopper_output(raw_engine, settled_bed, tmp_path, fr
     """Frictionless (the paper's rule) and with Coulomb friction, whose wall
     contacts keep a history the band must not cut."""
     bed = settled_bed("lammps") / "bed.data"
+    # by t = 0.5 about half the disks are parked (which the band must not hold)
     same_bytes_with_and_without_band(raw_engine, tmp_path, "hopper.in", 900, bed=bed,
-                                     D=SETTLED_D, t_max=0.2, **friction)
+                                     D=SETTLED_D, t_max=0.5, **friction)
 
 
 def test_the_band_changes_no_silo_output(raw_engine, tmp_path):
