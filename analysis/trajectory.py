@@ -15,10 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-
-class DataError(Exception):
-    """A file a run wrote is missing, unfinished, truncated or malformed;
-    the message names the file and what is wrong with it."""
+# the runner's readers of a run's printed lines, without numpy (re-exported)
+from .printed import (DataError, read_printed, read_printed_all,  # noqa: F401
+                      read_printed_lines, read_printed_text)
 
 
 @dataclass(frozen=True)
@@ -196,41 +195,6 @@ def load_run(rundir: str | Path) -> tuple[dict, Trajectory]:
                             f"run went on to step {end} (frames every {every} steps): "
                             "the trajectory was cut")
     return record, traj
-
-
-def read_printed_lines(rundir: str | Path, tag: str) -> list[str]:
-    """What a deck printed after "TAG:", one string per such line of
-    screen.log, in order (none: an empty list)."""
-    screen = Path(rundir) / "screen.log"
-    if not screen.is_file():
-        raise DataError(f"{screen}: missing engine output")
-    return [line.split(":", 1)[1].strip()
-            for line in screen.read_text(errors="replace").splitlines()
-            if line.startswith(f"{tag}:")]
-
-
-def read_printed_text(rundir: str | Path, tag: str) -> str:
-    """What a deck printed after "TAG:" on the first such line of screen.log."""
-    lines = read_printed_lines(rundir, tag)
-    if not lines:
-        raise DataError(f"{Path(rundir) / 'screen.log'}: no {tag} line")
-    return lines[0]
-
-
-def _numbers(text: str) -> dict[str, float]:
-    words = text.split()
-    return {k: float(v) for k, v in zip(words[::2], words[1::2])}
-
-
-def read_printed(rundir: str | Path, tag: str) -> dict[str, float]:
-    """The numbers a deck printed as one line "TAG: name value name value"
-    (screen.log), e.g. the derived contact model or a scene's parameters."""
-    return _numbers(read_printed_text(rundir, tag))
-
-
-def read_printed_all(rundir: str | Path, tag: str) -> list[dict[str, float]]:
-    """Every "TAG: name value ..." line of screen.log, as numbers, in order."""
-    return [_numbers(text) for text in read_printed_lines(rundir, tag)]
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ from __future__ import annotations
 import hashlib
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 DECKS = Path(__file__).resolve().parent.parent / "decks"
@@ -83,6 +84,19 @@ def logical_lines(text: str):
         start = None
 
 
+def file_lines(path: Path) -> tuple:
+    """logical_lines of the file at `path`, parsed once per version of it
+    (its modification time and size): a run's checks, its digest and the
+    workflow's plan of every job read the same decks many times over."""
+    st = Path(path).stat()
+    return _file_lines(Path(path), st.st_mtime_ns, st.st_size)
+
+
+@lru_cache(maxsize=None)
+def _file_lines(path: Path, mtime_ns: int, size: int) -> tuple:
+    return tuple(logical_lines(path.read_text(errors="replace")))
+
+
 def _comment_start(line: str) -> int | None:
     """Index of the # that starts a comment (not inside quotes), or None."""
     quote = None
@@ -131,7 +145,7 @@ def _walk(deck: Path, engine: str | None, values: dict, seen: list[Path], found:
     deck = deck.resolve()
     if deck not in seen:
         seen.append(deck)
-    for number, command, annotation in logical_lines(deck.read_text(errors="replace")):
+    for number, command, annotation in file_lines(deck):
         if m := _VARIABLE.match(command):
             name, style, rest = m.group(1), m.group(2), m.group(3) or ""
             if name not in found:
@@ -202,7 +216,11 @@ def commands(text: str) -> str:
     """A deck's text as the engine executes it: its logical lines
     (`logical_lines`: continuations joined, comments and blank lines
     removed), runs of blanks made one."""
-    return "\n".join(" ".join(command.split()) for _, command, _ in logical_lines(text))
+    return _joined(logical_lines(text))
+
+
+def _joined(lines) -> str:
+    return "\n".join(" ".join(command.split()) for _, command, _ in lines)
 
 
 def digest(deck: Path, engine: str, values: dict | None = None) -> str:
@@ -218,7 +236,7 @@ def digest(deck: Path, engine: str, values: dict | None = None) -> str:
         except ValueError:
             label = path.name
         # a deck or include by its commands; any other file by its bytes
-        body = commands(path.read_text()).encode() if path.suffix == ".in" else \
+        body = _joined(file_lines(path)).encode() if path.suffix == ".in" else \
             path.read_bytes()
         h.update(label.encode() + b"\0" + body + b"\0")
     return h.hexdigest()[:16]

@@ -214,7 +214,7 @@ class _Reader:
         self.depth += 1
         if self.depth > 50:
             raise _Stop()
-        lines = [(n, c) for n, c, _ in decks.logical_lines(path.read_text(errors="replace"))]
+        lines = [(n, c) for n, c, _ in decks.file_lines(path)]
         labels = {c.split()[1]: k for k, (n, c) in enumerate(lines)
                   if c.split()[0] == "label" and len(c.split()) > 1}
         k = 0

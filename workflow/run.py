@@ -614,11 +614,11 @@ def overlap_peaks(rundir: Path) -> dict | None:
     monitor (overlap.txt), its tolerance, and whether it breached it (more
     than OVERLAP_SLACK overlap_tol); None for a run without a contact model
     or a monitor (LAMMPS's own benchmarks, the Lennard-Jones liquid)."""
-    from analysis import trajectory
+    from analysis import printed
     table = rundir / "overlap.txt"
     try:
-        model = trajectory.read_printed(rundir, "CONTACT MODEL")
-    except trajectory.DataError:
+        model = printed.read_printed(rundir, "CONTACT MODEL")
+    except printed.DataError:
         return None
     if not table.is_file() or "overlap_tol" not in model:
         return None
