@@ -7,10 +7,14 @@ the same trajectories and exits, byte for byte, and the same overlaps to
 round-off (the monitor's max rounds to the precision of its smaller terms,
 which the band changes: 1e-16 L); and a run whose disks outrun the band's
 speed bound is refused, not run on with missed contacts."""
+import re
+
 import numpy as np
 import pytest
 
+from analysis import trajectory
 from conftest import SETTLED_D
+from workflow import decks
 
 OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt", "vibrate.txt", "contacts.dump",
            "energy.txt", "bed.data")
@@ -18,6 +22,8 @@ OUTPUTS = ("exits.dump", "traj.dump", "outlet.dump", "silo.txt", "vibrate.txt", 
 # box's lengths
 OVERLAP_ROUND_OFF = 1e-15
 EVERY_DISK = {"wall_group": "inplay", "overlap_wall_group": "all"}
+# the deck's own default (an internal input: not in the schema)
+BAND_EVERY = {"settle": int(decks.scan(decks.DECKS / "settle.in")[0]["band_every"].default)}
 
 
 def same_bytes_with_and_without_band(raw_engine, tmp_path, deck, n_disks, **variables):
@@ -83,28 +89,61 @@ def test_the_band_changes_no_jammed_and_tapped_hopper(raw_engine, settled_bed, t
     assert "HOPPER JAM" in (band.parent / "band.log").read_text()
 
 
-@pytest.mark.parametrize("floor", [
-    {"floor": "stationary", "a": 5},   # the paper's floor with its hole, the catch floor below
-    {"floor": "moving"},               # the band reaches from the floor's highest, 2 A
-], ids=["stationary_with_hole", "moving"])
-def test_the_band_changes_no_vibrated_bed_output(raw_engine, settled_bed, tmp_path, floor):
+def vibrated_band(raw_engine, settled_bed, tmp_path, **inputs):
+    bed = settled_bed("lammps") / "bed.data"
+    band = same_bytes_with_and_without_band(raw_engine, tmp_path, "vibrate.in", 900, bed=bed,
+                                            D=SETTLED_D, H=1.5, overlap_every=20, **inputs)
+    line = next(line for line in (band.parent / "band.log").read_text().splitlines()
+                if line.startswith("WALL BAND:"))
+    words = line.split(":", 1)[1].split()
+    return band, {k: float(v) for k, v in zip(words[::2], words[1::2])}
+
+
+def test_the_band_changes_no_vibrated_bed_output(raw_engine, settled_bed, tmp_path):
     """The vibrated beds have no exit checks: their runs go in parts of
     band_every steps, the band checked and taken again between two, through
     the contact window's dump too (fig 7's hot bed at omega = 3000)."""
-    bed = settled_bed("lammps") / "bed.data"
-    band = same_bytes_with_and_without_band(
-        raw_engine, tmp_path, "vibrate.in", 900, bed=bed, D=SETTLED_D, A_D=0.2, omega=3000,
-        kT_start=1.4, H=1.5, t_run=0.03, contacts_window=0.01, overlap_every=20, **floor)
+    band, _ = vibrated_band(raw_engine, settled_bed, tmp_path, A_D=0.2, omega=3000,
+                            kT_start=1.4, t_run=0.03, contacts_window=0.01)
     assert (band / "contacts.dump").stat().st_size > 0
 
 
-def test_the_band_changes_no_settling_output(raw_engine, tmp_path):
-    """The settling bed's frames run in parts of band_every steps; the
-    lattice falls from the lid onto the floor, through the bands of all
-    four walls."""
+def test_the_band_reaches_the_catch_floor_under_the_hole(raw_engine, settled_bed, tmp_path):
+    """The disks that fall through the stationary floor's hole land on the
+    catch floor 0.3 L below (band_below), out of the floor's own reach."""
+    band, printed = vibrated_band(raw_engine, settled_bed, tmp_path, floor="stationary", a=5,
+                                  omega=50, kT_start=1.4, t_run=0.25)
+    assert printed["below"] == pytest.approx(0.3)
+    y = trajectory.read_dump(band / "traj.dump").pos[-1][:, 1]
+    landed = (y < -0.3 + SETTLED_D).sum()
+    assert landed >= 1                                        # resting on the catch floor
+
+
+def test_the_band_rises_with_the_moving_floor(raw_engine, settled_bed, tmp_path):
+    """The moving floor rises 2 A, far beyond the band's reach from y = 0:
+    the band reaches from its highest (band_floor_top)."""
+    band, printed = vibrated_band(raw_engine, settled_bed, tmp_path, floor="moving", A_D=3,
+                                  omega=30, t_run=0.1)
+    floor_y = np.loadtxt(band / "vibrate.txt")[:, 1]
+    assert printed["floor_top"] == pytest.approx(6 * SETTLED_D)
+    assert floor_y.max() > 2 * printed["reach"]
+
+
+@pytest.mark.parametrize("frames_per_t", [50, 1000], ids=["default_frames", "frames_shorter_than_a_part"])
+def test_the_band_changes_no_settling_output(raw_engine, tmp_path, frames_per_t):
+    """The settling bed's frames run in parts of band_every steps and their
+    rest, the band taken again after each; a frame shorter than band_every
+    (1000 frames per T: about 110 steps) is all rest. The lattice falls from
+    the lid onto the floor, through the bands of all four walls."""
     band = same_bytes_with_and_without_band(raw_engine, tmp_path, "settle.in", 900, D=SETTLED_D,
-                                            t_max=0.3, overlap_every=200)
-    assert "SETTLE RESULT" in (band.parent / "band.log").read_text()
+                                            t_max=0.3, overlap_every=200,
+                                            frames_per_t=frames_per_t)
+    log = (band.parent / "band.log").read_text()
+    assert "SETTLE RESULT" in log
+    # no part of the run went on a band older than band_every steps
+    steps = sum(int(n) for n in re.findall(r"Loop time of \S+ on \d+ procs for (\d+) steps", log))
+    updates = log.count("atoms in group near_walls")
+    assert steps > 10 * BAND_EVERY["settle"] and updates >= steps // BAND_EVERY["settle"]
 
 
 def test_disks_faster_than_the_speed_bound_are_refused(raw_engine, settled_bed):

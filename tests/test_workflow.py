@@ -307,6 +307,18 @@ def test_a_digest_reads_commands_not_comments():
     assert decks.commands(text) != decks.commands(text.replace("index 1", "index 2"))
 
 
+def test_a_deck_edited_within_one_clock_tick_is_read_anew(tmp_path):
+    """decks.file_lines parses a text once, however often the runner and
+    the workflow read it, but follows every edit: rewritten at once, the
+    same size, the file's time stamp may not move, its text does."""
+    deck = tmp_path / "edited.in"
+    for value in ("1", "2", "3"):
+        deck.write_text(f"variable a index {value}\n")
+        assert decks.file_lines(deck) == ((1, f"variable a index {value}", None),)
+        found, _ = decks.scan(deck)
+        assert found["a"].default == value
+
+
 def test_every_figure_at_its_defaults_names_runs_its_decks_accept():
     """Each figure's plan resolves at the defaults: every input it gives
     is one its deck declares, in range (a plan that names an input no deck

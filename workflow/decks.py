@@ -85,16 +85,16 @@ def logical_lines(text: str):
 
 
 def file_lines(path: Path) -> tuple:
-    """logical_lines of the file at `path`, parsed once per version of it
-    (its modification time and size): a run's checks, its digest and the
-    workflow's plan of every job read the same decks many times over."""
-    st = Path(path).stat()
-    return _file_lines(Path(path), st.st_mtime_ns, st.st_size)
+    """logical_lines of the file at `path`, read every time and parsed once
+    per text (the parse, not the read, is what costs: a run's checks, its
+    digest and the workflow's plan of every job read the same decks many
+    times over). Keyed by the text itself, so an edit is never missed."""
+    return _parsed(Path(path).read_text(errors="replace"))
 
 
-@lru_cache(maxsize=None)
-def _file_lines(path: Path, mtime_ns: int, size: int) -> tuple:
-    return tuple(logical_lines(path.read_text(errors="replace")))
+@lru_cache(maxsize=1024)
+def _parsed(text: str) -> tuple:
+    return tuple(logical_lines(text))
 
 
 def _comment_start(line: str) -> int | None:
