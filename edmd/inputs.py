@@ -89,7 +89,8 @@ ZERO_ONLY = {
     "n_stirs": "tapping the silo with a time-dependent gravity: edmd's gravity is "
                "constant (flights are exact parabolas)",
     "loop_timing": "the LAMMPS and LIGGGHTS timing tables of the short runs of an exit "
-                   "loop or a settling or vibrated bed (make bench); edmd prints none: its log gives its loop time and events",
+                   "loop or a settling or vibrated bed (make bench); edmd prints none: "
+                   "its log gives its loop time and events",
     "contacts_every": "the step of contacts.dump, the pairs in contact, which edmd does "
                       "not write: a hard contact lasts no time; edmd counts the collisions "
                       "of the contacts_window exactly (the VIBRATE COLLISIONS line)",

@@ -14,7 +14,7 @@ play left out of the lists would fall through the liquid; its drain would
 lose most of its 792 atoms."""
 import numpy as np
 
-from analysis import hopper
+from analysis import hopper, trajectory
 
 POOL = {"L": 30, "H": 40, "t_eq": 10, "t_max": 40}
 SEEDS = (15485863, 32452843, 49979687)
@@ -24,14 +24,15 @@ N_OUT_MEANS_AGREE = 15
 
 
 def drain(raw_engine, tmp_path, neigh_include, seed):
-    status, text = raw_engine("fluid_hopper.in", "lammps", cwd=tmp_path / f"{neigh_include}_{seed}",
+    rundir = tmp_path / f"{neigh_include}_{seed}"
+    status, text = raw_engine("fluid_hopper.in", "lammps", cwd=rundir,
                               neigh_include=neigh_include, seed=seed, **POOL)
     assert status == 0, text[-2000:]
-    result = [line.split() for line in text.splitlines() if line.startswith("HOPPER RESULT")]
+    (rundir / "screen.log").write_text(text)
+    result = trajectory.read_printed_all(rundir, "HOPPER RESULT")
     assert len(result) == 1
-    words = result[0]
-    n_out, n_in = int(words[words.index("n_out") + 1]), int(words[words.index("n_in") + 1])
-    exits = hopper.read_exit_log(tmp_path / f"{neigh_include}_{seed}" / "exits.dump")
+    n_out, n_in = int(result[0]["n_out"]), int(result[0]["n_in"])
+    exits = hopper.read_exit_log(rundir / "exits.dump")
     listed = [int(line.split()[0]) for line in text.splitlines()
               if line.endswith("atoms in group neigh_active")]
     return n_out, n_in, exits, listed

@@ -31,7 +31,9 @@ def same_bytes_with_and_without_band(raw_engine, tmp_path, deck, n_disks, **vari
     for name, extra in (("band", {}), ("every_disk", EVERY_DISK)):
         status, text = raw_engine(deck, "lammps", cwd=tmp_path / name, **variables, **extra)
         assert status == 0, text[-2000:]
-        (tmp_path / f"{name}.log").write_text(text)
+        # the engine's output where the runner keeps it, for the readers of
+        # printed lines (analysis.trajectory.read_printed)
+        (tmp_path / name / "screen.log").write_text(text)
         out[name] = text
     # the band held fewer disks than the scene: it was in use
     held = [int(line.split()[0]) for line in out["band"].splitlines()
@@ -39,10 +41,8 @@ def same_bytes_with_and_without_band(raw_engine, tmp_path, deck, n_disks, **vari
     assert held and max(held) < 0.5 * n_disks
     # parked disks (in group inplay too, far below the floor) are never in it
     # (with half the disks parked, the band would outgrow the disks in play)
-    ended = [line.split() for line in out["band"].splitlines()
-             if line.startswith("HOPPER RESULT")]
-    if ended:
-        assert held[-1] <= int(ended[-1][ended[-1].index("n_in") + 1])
+    if trajectory.read_printed_lines(tmp_path / "band", "HOPPER RESULT"):
+        assert held[-1] <= trajectory.read_printed(tmp_path / "band", "HOPPER RESULT")["n_in"]
     compared = 0
     for name in OUTPUTS:
         if (tmp_path / "band" / name).exists():
@@ -86,17 +86,14 @@ def test_the_band_changes_no_jammed_and_tapped_hopper(raw_engine, settled_bed, t
     band = same_bytes_with_and_without_band(raw_engine, tmp_path, "hopper.in", 400, bed=bed,
                                             D=SETTLED_D, a=2, mu=0.5, mu_wall=0.5, n_stirs=1,
                                             t_max=0.8, t_quiet=0.1)
-    assert "HOPPER JAM" in (band.parent / "band.log").read_text()
+    assert trajectory.read_printed_lines(band, "HOPPER JAM")
 
 
 def vibrated_band(raw_engine, settled_bed, tmp_path, **inputs):
     bed = settled_bed("lammps") / "bed.data"
     band = same_bytes_with_and_without_band(raw_engine, tmp_path, "vibrate.in", 900, bed=bed,
                                             D=SETTLED_D, H=1.5, overlap_every=20, **inputs)
-    line = next(line for line in (band.parent / "band.log").read_text().splitlines()
-                if line.startswith("WALL BAND:"))
-    words = line.split(":", 1)[1].split()
-    return band, {k: float(v) for k, v in zip(words[::2], words[1::2])}
+    return band, trajectory.read_printed(band, "WALL BAND")
 
 
 def test_the_band_changes_no_vibrated_bed_output(raw_engine, settled_bed, tmp_path):
@@ -129,7 +126,8 @@ def test_the_band_rises_with_the_moving_floor(raw_engine, settled_bed, tmp_path)
     assert floor_y.max() > 2 * printed["reach"]
 
 
-@pytest.mark.parametrize("frames_per_t", [50, 1000], ids=["default_frames", "frames_shorter_than_a_part"])
+@pytest.mark.parametrize("frames_per_t", [50, 1000],
+                         ids=["default_frames", "frames_shorter_than_a_part"])
 def test_the_band_changes_no_settling_output(raw_engine, tmp_path, frames_per_t):
     """The settling bed's frames run in parts of band_every steps and their
     rest, the band taken again after each; a frame shorter than band_every
@@ -138,8 +136,8 @@ def test_the_band_changes_no_settling_output(raw_engine, tmp_path, frames_per_t)
     band = same_bytes_with_and_without_band(raw_engine, tmp_path, "settle.in", 900, D=SETTLED_D,
                                             t_max=0.3, overlap_every=200,
                                             frames_per_t=frames_per_t)
-    log = (band.parent / "band.log").read_text()
-    assert "SETTLE RESULT" in log
+    log = (band / "screen.log").read_text()
+    assert trajectory.read_printed_lines(band, "SETTLE RESULT")
     # no part of the run went on a band older than band_every steps
     steps = sum(int(n) for n in re.findall(r"Loop time of \S+ on \d+ procs for (\d+) steps", log))
     updates = log.count("atoms in group near_walls")
