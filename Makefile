@@ -53,7 +53,7 @@ help:
 	@echo "  make all         every tier"
 	@echo "  make FIGURE      one figure: $(FIGURE_TARGETS)"
 	@echo "  make run RUN=SCENE/NAME   one run, e.g. RUN=hopper/a~7"
-	@echo "  make bench       benchmark: the scenes, LAMMPS's chute and lj, 1 and 2 ranks"
+	@echo "  make bench       benchmark: the scenes, LAMMPS's chute and lj, 1 and 2 ranks, REPEATS runs each"
 	@echo "  make bench-tiers benchmark: the wall time of each tier from an empty RUNS"
 	@echo "  make test        the whole test suite, on both engines"
 	@echo "  make test-fast   the tests that start no engine (seconds)"
@@ -95,7 +95,7 @@ $(FIGURE_TARGETS) $(TIERS): | $(VENV_OK) $(LIGGGHTS_OK)
 run: | $(VENV_OK) $(LIGGGHTS_OK)
 	$(BUILD) --run
 
-# ---- benchmarks (always rerun, one configuration at a time) ----------------
+# ---- benchmarks (always rerun, one run at a time whatever CORES says) -------
 bench: | $(VENV_OK) $(LIGGGHTS_OK)
 	$(BUILD) bench --runs-below bench --cores 1 \
 	  -- --forcerun settle hopper vibrate silo chute bench_lj gas figure_bench

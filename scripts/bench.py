@@ -63,6 +63,24 @@ def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
     return out if found else None
 
 
+def slowest_rank(rundir: Path) -> dict | None:
+    """Per section of LAMMPS's timing tables, the slowest rank's seconds
+    over the mean rank's, summed over the run commands (the max column
+    over the avg column): every step waits for the slowest rank, so Pair at
+    1.4 means the faster rank idles for 0.4 of the mean Pair time, and that
+    idling is timed as Comm. None on one rank and for LIGGGHTS, whose
+    tables have no columns per rank."""
+    text = (Path(rundir) / "screen.log").read_text(errors="replace")
+    if re.search(r" on 1 procs for", text):
+        return None
+    mean, slowest = {}, {}
+    for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify)\s*\|\s*([\d.eE+-]+)\s*\|"
+                         r"\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)", text, flags=re.M):
+        mean[m.group(1)] = mean.get(m.group(1), 0.0) + float(m.group(3))
+        slowest[m.group(1)] = slowest.get(m.group(1), 0.0) + float(m.group(4))
+    return {k: slowest[k] / mean[k] for k in mean if mean[k] > 0} or None
+
+
 def neighbours(rundir: Path) -> dict:
     """Neighbours per atom and list builds of the last run command."""
     text = (Path(rundir) / "screen.log").read_text(errors="replace")
@@ -90,13 +108,15 @@ def measure(rundir: Path, label: str) -> dict:
             "loop_seconds": seconds, "wall_seconds": record["wall_seconds"],
             "atom_steps_per_second": atom_steps / seconds,
             "timing_breakdown_seconds": breakdown(rundir, timed_last), **neighbours(rundir),
+            "slowest_rank_over_mean": slowest_rank(rundir),
             "run": params["name"]}
 
 
 def speed_units(rows: list[dict]) -> dict:
-    """The machine's calibration: its lj rate over the published one (both
-    on 1 rank, measured in this bench), and the published chute's rate
-    scaled by it: what LAMMPS's granular benchmark would do on this machine."""
+    """The machine's calibration: its lj rate (the median of its repeats)
+    over the published one (both on 1 rank, measured in this bench), and
+    the published chute's rate scaled by it: what LAMMPS's granular
+    benchmark would do on this machine."""
     lj = next(r["atom_steps_per_second"] for r in rows
               if r["scene"] == "bench_lj" and r["np"] == 1)
     ratio = lj / PUBLISHED["bench_lj"]["atom_steps_per_second"]
@@ -123,22 +143,57 @@ def measure_events(rundir: Path, label: str) -> dict:
             "run": params["name"]}
 
 
+def median_runs(rows: list[dict], rate: str) -> list[dict]:
+    """One row per configuration and rank count: its median repeat by
+    `rate` (the lower middle one of an even count), with every repeat's
+    rate in run order (`rate`_repeats), their least and greatest
+    (`rate`_range) and their count (repeats)."""
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        groups.setdefault((r["configuration"], r["np"]), []).append(r)
+    out = []
+    for group in groups.values():
+        ranked = sorted(group, key=lambda r: r[rate])
+        rates = [r[rate] for r in group]
+        out.append({**ranked[(len(ranked) - 1) // 2], "repeats": len(group),
+                    f"{rate}_repeats": rates, f"{rate}_range": [min(rates), max(rates)],
+                    "repeat_runs": [r["run"] for r in group]})
+    return out
+
+
+def goal_verdict(ratios: list[float], goal: float = 1.0) -> str:
+    """'met' when every repeat reaches the goal, 'not met' when none does,
+    'unresolved' when the repeats fall on both sides of it or there is only
+    one (a single run's rate moves by up to 40% on a shared machine)."""
+    if len(ratios) < 2 or min(ratios) < goal <= max(ratios):
+        return "unresolved"
+    return "met" if min(ratios) >= goal else "not met"
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
     kinds = {role: trajectory.read_json(Path(d) / "params.json")["engine"]
              for role, d in runs.items()}
-    events = [measure_events(d, role.rsplit("/", 1)[0]) for role, d in runs.items()
-              if kinds[role] == "edmd"]
-    rows = [measure(d, role.rsplit("/", 1)[0]) for role, d in runs.items()
-            if kinds[role] != "edmd"]
+    # roles: LABEL/NP/REPEAT (workflow/plans/bench.py)
+    events = median_runs([measure_events(d, role.rsplit("/", 2)[0])
+                          for role, d in runs.items() if kinds[role] == "edmd"],
+                         "events_per_second")
+    rows = median_runs([measure(d, role.rsplit("/", 2)[0]) for role, d in runs.items()
+                        if kinds[role] != "edmd"], "atom_steps_per_second")
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
     units = speed_units(rows)
     for r in rows:
         r["over_chute_same_ranks"] = r["atom_steps_per_second"] / chute[r["np"]] \
             if r["np"] in chute else None
         # the goal: every scene on one rank at least the chute's per-atom-step
-        # speed, the published chute scaled by this machine's lj
-        r["over_chute_lj_scaled"] = (r["atom_steps_per_second"] / units["chute_lj_scaled"]
-                                     if r["np"] == 1 else None)
+        # speed, the published chute scaled by this machine's lj (both
+        # medians of their repeats); judged on every repeat
+        if r["np"] == 1:
+            ratios = [x / units["chute_lj_scaled"] for x in r["atom_steps_per_second_repeats"]]
+            r["over_chute_lj_scaled"] = r["atom_steps_per_second"] / units["chute_lj_scaled"]
+            r["over_chute_lj_scaled_range"] = [min(ratios), max(ratios)]
+            r["goal"] = goal_verdict(ratios)
+        else:
+            r["over_chute_lj_scaled"] = None
         pub = PUBLISHED.get(r["scene"])
         if pub and r["np"] == 1:
             r["over_published_1_rank"] = r["atom_steps_per_second"] / pub["atom_steps_per_second"]
@@ -150,21 +205,28 @@ def main(stem: str, runs: dict, facts: dict) -> None:
 
 
 def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
+    print(f"medians of {repeats_shown(rows)} per configuration")
     print(f"{'configuration':52s} {'ranks':>5s} {'loop s':>8s} {'steps':>9s} "
-          f"{'atom-steps/s':>13s} {'/ chute':>8s} {'/ chute*lj':>10s} {'neigh/atom':>10s}")
+          f"{'atom-steps/s':>13s} {'/ chute':>8s} {'/ chute*lj':>10s} {'range':>11s} "
+          f"{'goal':>10s} {'neigh/atom':>10s}")
     for scene in dict.fromkeys(r["scene"] for r in rows):
         ranked = sorted((r for r in rows if r["scene"] == scene),
                         key=lambda r: -r["atom_steps_per_second"])
         for r in ranked:
+            span = r.get("over_chute_lj_scaled_range")
             print(f"{r['configuration']:52s} {r['np']:5d} {r['loop_seconds']:8.1f} "
                   f"{r['steps']:9d} {r['atom_steps_per_second']:13.3g} "
                   f"{r['over_chute_same_ranks'] or float('nan'):8.2f} "
                   f"{r['over_chute_lj_scaled'] or float('nan'):10.2f} "
+                  f"{f'{span[0]:.2f}-{span[1]:.2f}' if span else '':>11s} "
+                  f"{r.get('goal', ''):>10s} "
                   f"{r['neighbours_per_atom'] or float('nan'):10.2f}")
         print(f"{scene}: fastest {ranked[0]['configuration']} on "
               f"{ranked[0]['np']} rank(s)")
+    spans = speed_up_ranges(rows)
     for config, gain in speed_ups(rows).items():
-        print(f"{config}: 2 ranks / 1 rank = {gain:.2f}")
+        print(f"{config}: 2 ranks / 1 rank = {gain:.2f} "
+              f"({spans[config][0]:.2f}-{spans[config][1]:.2f})")
     for r in rows:
         if "over_published_1_rank" in r:
             pub = PUBLISHED[r["scene"]]
@@ -181,9 +243,18 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
 
 
 def speed_ups(rows: list[dict]) -> dict:
-    """Atom-steps/s on 2 ranks over 1, per configuration."""
+    """Atom-steps/s on 2 ranks over 1 (medians of the repeats), per
+    configuration."""
     rate = {(r["configuration"], r["np"]): r["atom_steps_per_second"] for r in rows}
     return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
+
+
+def speed_up_ranges(rows: list[dict]) -> dict:
+    """The least and the greatest speed-up the repeats allow: the slowest
+    2-rank repeat over the fastest 1-rank one, and the other way round."""
+    span = {(r["configuration"], r["np"]): r["atom_steps_per_second_range"] for r in rows}
+    return {c: [span[(c, 2)][0] / span[(c, 1)][1], span[(c, 2)][1] / span[(c, 1)][0]]
+            for c, n in span if n == 1 and (c, 2) in span}
 
 
 def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
@@ -203,9 +274,11 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
         pos += 1.0
     for yi, r in zip(y, rows):
         rate = r["atom_steps_per_second"]
+        lo, hi = r["atom_steps_per_second_range"]
         ax.barh(yi, rate, height=0.8, color=f"C{scenes.index(r['scene'])}",
-                hatch="//" if r["np"] > 1 else None, edgecolor="k", lw=0.5)
-        ax.text(rate, yi, f" {rate:.2g}", ha="left", va="center", fontsize=7)
+                hatch="//" if r["np"] > 1 else None, edgecolor="k", lw=0.5,
+                xerr=[[rate - lo], [hi - rate]], error_kw={"lw": 0.8, "capsize": 2})
+        ax.text(hi, yi, f" {rate:.2g}", ha="left", va="center", fontsize=7)
     bodies = {"chute": "spheres", "bench_lj": "atoms"}      # the rest: disks
     ax.set_yticks(y, [f"{r['label']}, {r['np']} rank{'s' if r['np'] > 1 else ''} "
                       f"({r['atoms']} {bodies.get(r['scene'], 'disks')})" for r in rows],
@@ -215,10 +288,15 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
     ax.axvline(goal, color="k", ls="--", lw=0.8,
                label="published chute x this machine's lj (the goal, 1 rank)")
     ax.set_xlabel(f"atom-steps per second (machine: {os.cpu_count()} cores)")
+    ax.set_title(f"each bar the median of {repeats_shown(rows)}, its line their range",
+                 fontsize=8)
     ax.margins(x=0.15)
     ax.legend(fontsize=7, loc="lower right")
     for i, r in enumerate(events):
-        ev.bar(i, r["events_per_second"], width=0.8, color=f"C{i}", edgecolor="k", lw=0.5)
+        lo, hi = r["events_per_second_range"]
+        ev.bar(i, r["events_per_second"], width=0.8, color=f"C{i}", edgecolor="k", lw=0.5,
+               yerr=[[r["events_per_second"] - lo], [hi - r["events_per_second"]]],
+               error_kw={"lw": 0.8, "capsize": 2})
         ev.text(i, r["events_per_second"], f"{r['events_per_second']:.2g}", ha="center",
                 va="bottom", fontsize=7)
     ev.axhline(facts["edmd_goal_events_per_second"], color="k", ls="--", lw=0.8,
@@ -230,8 +308,16 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
     ev.legend(fontsize=7, loc="upper left")
     figio.save(fig, stem, {"cores": os.cpu_count(), **facts, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
+                           "speed_up_1_to_2_ranks_range": speed_up_ranges(rows),
                            "engines": figio.engines(rows + events), "runs": rows,
                            "event_driven": events})
+
+
+def repeats_shown(rows: list[dict]) -> str:
+    """'3 runs' (or '1 to 3 runs' where configurations differ)."""
+    counts = sorted({r["repeats"] for r in rows})
+    return f"{counts[0]} run{'s' if counts[-1] > 1 else ''}" if len(counts) == 1 \
+        else f"{counts[0]} to {counts[-1]} runs"
 
 
 if __name__ == "__main__":

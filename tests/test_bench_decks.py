@@ -7,6 +7,9 @@ never for speed.
 - decks/chute.in, the system of LAMMPS's bench/in.chute: 32,000 spheres
   that all stay in the box, pulled down the chute (+x) by the tilted
   gravity; the benchmark times only its last run command.
+- The repeats of a configuration are the same run in directories of their
+  own, taking turns; the bench reports each configuration's median repeat
+  and judges the goal on all of them.
 """
 import math
 import re
@@ -15,7 +18,7 @@ import numpy as np
 import pytest
 
 from analysis import collision, contact, cost, trajectory
-from workflow import schema
+from workflow import figures, schema
 from scripts import bench
 
 COPIES = 16
@@ -140,3 +143,53 @@ def test_the_history_pair_refuses_a_model_it_does_not_hold(inputs):
     refused before any engine starts, naming the input."""
     with pytest.raises(schema.ParameterError, match="lammps_pair history"):
         schema.Run.make("hopper", {**inputs, "lammps_pair": "history"})
+
+
+def test_repeats_are_the_same_run_taking_turns():
+    """REPEATS=2: every configuration twice, every first run before any
+    second; a repeat has a directory of its own, the same engine inputs
+    and the same bed, and repeat reaches no engine."""
+    fig = figures.figure("bench")
+    pairs = figures.manifest(fig, {"repeats": "2"})
+    roles = [role for role, _ in pairs]
+    half = len(roles) // 2
+    assert [r.rsplit("/", 1)[1] for r in roles] == ["1"] * half + ["2"] * half
+    first, second = dict(pairs[:half]), dict(pairs[half:])
+    for role, run in first.items():
+        again = second[role[:-1] + "2"]
+        assert again.path("runs") != run.path("runs")
+        assert again.variables() == run.variables() and "repeat" not in again.variables()
+        assert again.engine == run.engine and again.np == run.np
+        up, up_again = run.upstream(), again.upstream()
+        assert (up is None and up_again is None) or up.path("runs") == up_again.path("runs")
+
+
+def test_median_repeat_and_the_goals_verdict():
+    rows = [{"configuration": "c", "np": 1, "run": name, "rate": rate}
+            for name, rate in (("a", 3.0), ("b", 1.0), ("c", 2.0), ("d", 4.0))]
+    (row,) = bench.median_runs(rows, "rate")
+    assert row["run"] == "c" and row["repeats"] == 4           # the lower middle of 4
+    assert row["rate_range"] == [1.0, 4.0] and row["rate_repeats"] == [3.0, 1.0, 2.0, 4.0]
+    assert bench.goal_verdict([1.0, 1.2, 1.1]) == "met"
+    assert bench.goal_verdict([0.5, 0.99]) == "not met"
+    assert bench.goal_verdict([0.9, 1.1]) == "unresolved"
+    assert bench.goal_verdict([1.5]) == "unresolved"            # one run decides nothing
+
+
+def _table(pair_min, pair_avg, pair_max):
+    return (f"Loop time of 1.0 on 2 procs for 100 steps with 10 atoms\n\n"
+            "Section |  min time  |  avg time  |  max time  |%varavg| %total\n"
+            "---------------------------------------------------------------\n"
+            f"Pair    | {pair_min} | {pair_avg} | {pair_max} |  1.0 | 50.00\n"
+            "Comm    | 0.1 | 0.3 | 0.5 |  1.0 | 30.00\n"
+            "Other   |            | 0.1        |            |       | 10.00\n")
+
+
+def test_slowest_rank_over_the_mean(tmp_path):
+    """Summed over the run commands: Pair's max column (1.5 + 2.5) over its
+    avg column (1 + 2), 4/3; Comm's 1.0 over 0.6; none on one rank."""
+    (tmp_path / "screen.log").write_text(_table(0.5, 1.0, 1.5) + _table(1.5, 2.0, 2.5))
+    spread = bench.slowest_rank(tmp_path)
+    assert spread["Pair"] == pytest.approx(4.0 / 3.0) and spread["Comm"] == pytest.approx(5 / 3)
+    (tmp_path / "screen.log").write_text(_table(1.0, 1.0, 1.0).replace("2 procs", "1 procs"))
+    assert bench.slowest_rank(tmp_path) is None

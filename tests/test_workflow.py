@@ -155,6 +155,27 @@ def test_settings_are_checked_before_anything_runs(settings, message):
         build.figure_targets(targets, build.settings_from(settings, None), "figures")
 
 
+@pytest.mark.parametrize("target,settings", [("fig4", "SEEDS=0"), ("repose", "SEEDS=-1"),
+                                              ("bench", "REPEATS=0")])
+def test_a_count_of_runs_is_at_least_one(target, settings):
+    """A figure's count of seeds or repeats of zero would plan no runs for
+    it: refused, naming the setting."""
+    with pytest.raises(figures.SettingError, match="takes at least 1"):
+        build.figure_targets([target], build.settings_from(settings, None), "figures")
+
+
+def test_the_bench_keeps_its_one_core_under_makes_cores():
+    """make exports CORES (all, unless given): a recipe's own --cores, as
+    `make bench` gives 1 to time one run at a time, wins over it; without
+    one, CORES applies."""
+    args = build.parse_args(["bench", "--cores", "1"])
+    build.from_make(args, {"CORES": "all"})
+    assert args.cores == "1"
+    args = build.parse_args(["figures"])
+    build.from_make(args, {"CORES": "2"})
+    assert args.cores == "2"
+
+
 def test_a_setting_no_figure_takes_is_refused():
     with pytest.raises(figures.SettingError, match="changes none"):
         build.figure_targets(["fig1"], build.settings_from("HOLES=8", None), "figures")

@@ -262,7 +262,8 @@ def parse_args(argv):
     parser.add_argument("--runs", default="runs")
     parser.add_argument("--figures", default="figures")
     parser.add_argument("--executor", default="local")
-    parser.add_argument("--cores", default="all")
+    # given here, it wins over make's CORES (make bench times one run at a time)
+    parser.add_argument("--cores", default=None)
     parser.add_argument("--jobs", default="20", help="SLURM jobs at a time")
     parser.add_argument("--oversubscribe", action="store_true")
     parser.add_argument("--dry-run", action="store_true")
@@ -288,7 +289,7 @@ def from_make(args, environ) -> dict[str, str]:
         args.targets = [run]
     args.figures = environ.get("FIGURES") or args.figures
     args.executor = environ.get("EXECUTOR") or args.executor
-    args.cores = environ.get("CORES") or args.cores
+    args.cores = args.cores or environ.get("CORES")
     args.dry_run = args.dry_run or flag("DRY_RUN", environ.get("DRY_RUN"))
     args.oversubscribe = args.oversubscribe or flag("OVERSUBSCRIBE", environ.get("OVERSUBSCRIBE"))
     return settings_from_make(environ)
@@ -323,7 +324,7 @@ def main(argv=None) -> int:
             args.runs = str(Path(args.runs) / args.runs_below)
         if not args.targets:
             raise BuildError("no target: name a figure, a tier or SCENE/NAME")
-        args.cores = cores(args.cores)
+        args.cores = cores(args.cores or "all")
         files, forced = plan_targets(args, settings)
         check_writable(args.runs, args.figures)
         mark_runs_root(args.runs)

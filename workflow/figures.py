@@ -60,6 +60,8 @@ ALIASES = {
 MAKE_VARIABLES = ("RUNS", "FIGURES", "EXECUTOR", "CORES", "STUDY", "PYTEST_ARGS",
                   "DRY_RUN", "TIER_ORDER", "RUN", "OVERSUBSCRIBE")
 
+# runner inputs that only a figure's plan sets, never a user's setting
+PLAN_ONLY = ("record_failure", "repeat")
 # a plan's pins: every setting but NP leaves this run alone
 ALL_PINNED = frozenset({"*"})
 
@@ -86,7 +88,8 @@ class Plan:
 class Figure:
     """A figure target: its name, tier, its runs, the figure-level settings
     it takes with their defaults (lists as tuples), the deck inputs each of
-    them sets (expands), their largest values or lengths (limits), what its
+    them sets (expands), their largest values or lengths (limits), their
+    smallest values (minimums: a count of runs is at least 1), what its
     script must know of the plan and the decks (facts(settings) -> dict),
     and the measurement each of its runs gets as a job of its own
     (summary: "module.function" of analysis/, called with the run directory
@@ -100,6 +103,7 @@ class Figure:
     description: str = ""
     expands: dict = field(default_factory=dict)
     limits: dict = field(default_factory=dict)
+    minimums: dict = field(default_factory=dict)
     facts: Callable[[dict], dict] | None = None
     summary: str = ""
 
@@ -333,11 +337,13 @@ def _figure_value(fig: Figure, name: str, text: str):
     if twice:
         raise SettingError(f"{name}={text}: {_fmt(twice[0])} is given twice (one run per "
                            "value)")
-    limit = fig.limits.get(name)
+    limit, least = fig.limits.get(name), fig.minimums.get(name)
     size = len(values) if is_list else values[0]
     if limit is not None and size > limit:
         raise SettingError(f"{name}={text}: {fig.name} takes at most {limit}"
                            + (" values" if is_list else ""))
+    if least is not None and size < least:
+        raise SettingError(f"{name}={text}: {fig.name} takes at least {least}")
     return values if is_list else values[0]
 
 
@@ -418,9 +424,9 @@ def _inputs_of(fig: Figure, resolved: dict) -> set[str]:
         if "*" in plan.pinned:
             continue
         s = schema.scene(plan.scene)
-        names |= set(schema.specs(plan.scene)) - plan.pinned - {s.link, "record_failure"}
+        names |= set(schema.specs(plan.scene)) - plan.pinned - {s.link, *PLAN_ONLY}
         if s.upstream:
-            names |= set(schema.specs(s.upstream)) - set(s.inherit) - {"np", "record_failure"}
+            names |= set(schema.specs(s.upstream)) - set(s.inherit) - {"np", *PLAN_ONLY}
     return names
 
 

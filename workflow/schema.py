@@ -208,6 +208,9 @@ RUNNER_INPUTS = {
     # 1: an engine failure is the run's result, recorded in done.json (the
     # sweeps that map where runs fail), not an error of the build
     "record_failure": Spec("record_failure", "flag", "0", source="workflow/run.py"),
+    # which timed repeat of an otherwise identical run this is (make bench):
+    # it names the run's own directory and reaches no engine
+    "repeat": Spec("repeat", "int", "1", "1", "inf", False, True, source="workflow/run.py"),
 }
 
 

@@ -59,8 +59,20 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
 EDMD_GOAL_EVENTS_PER_SECOND = 1e6
 
 
+# timed runs per configuration (REPEATS=...): one run's rate moves by up to
+# 40% between runs on a shared machine, so a ratio near its goal is judged
+# on the spread of several
+REPEATS = 3
+
+
 def plan(settings: dict) -> list[Plan]:
-    return [Plan(scene, {**inputs, "np": n}, ALL_PINNED | {"np"}, f"{label}/{n}")
+    """Every configuration on its ranks, `repeats` times: the repeats take
+    turns (the first of every configuration, then the second, ...), so
+    that a slow spell of the machine falls on several configurations rather
+    than on one configuration's every repeat."""
+    return [Plan(scene, {**inputs, "np": n, **({"repeat": k} if k > 1 else {})},
+                 ALL_PINNED | {"np"}, f"{label}/{n}/{k}")
+            for k in range(1, int(settings["repeats"]) + 1)
             for scene, label, inputs, ranks in CONFIGURATIONS for n in ranks]
 
 
@@ -70,4 +82,6 @@ def facts(settings: dict) -> dict:
 
 
 FIGURE = Figure("bench", "bench", plan, script="scripts.bench", facts=facts,
+                settings={"repeats": REPEATS}, limits={"repeats": 20},
+                minimums={"repeats": 1},
                 description="atom-steps per second of the scenes, LAMMPS's chute and lj")

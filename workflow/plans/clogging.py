@@ -51,6 +51,7 @@ FIGURE = Figure("clogging", "studies", plan, script="scripts.clogging", settings
     expands={"holes": ("a",), "models": ("mu", "mu_wall", "e_t"), "seeds": ("bed.seed",),
              "stir_hole": ("a",), "stir_mu": ("mu", "mu_wall"), "stir_max": ("n_stirs",)},
     limits={"seeds": 1000, "stir_seeds": 1000},
+    minimums={"seeds": 1, "stir_seeds": 1},
     description="jamming probability against the hole (SEEDS members per tangential "
                 "model MODELS: rule frictionless coulomb) and avalanche sizes under "
                 "repeated tapping")

@@ -24,5 +24,6 @@ def plan(settings: dict) -> list[Plan]:
 FIGURE = Figure("fig4", "paper", plan, script="scripts.fig4",
                 settings={"holes": tuple(float(a) for a in HOLES), "seeds": 10},
                 expands={"holes": ("a",), "seeds": ("jitter_seed",)}, limits={"seeds": 200},
+                minimums={"seeds": 1},
                 description="does an arch block a 3 D or 5 D hole? The paper's rule (SEEDS "
                             "discharges per hole of HOLES), and Coulomb friction's arch")

@@ -21,6 +21,6 @@ def plan(settings: dict) -> list[Plan]:
 FIGURE = Figure("repose", "studies", plan, script="scripts.repose",
                 settings={"mu_rolls": (0.0, 0.02, 0.05, 0.1, 0.2, 0.3), "seeds": 5},
                 expands={"mu_rolls": ("mu_roll",), "seeds": ("bed.seed",)},
-                limits={"seeds": 100},
+                limits={"seeds": 100}, minimums={"seeds": 1},
                 description="the angle of repose against the rolling resistance MU_ROLLS, "
                             "SEEDS beds each")
