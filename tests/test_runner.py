@@ -1,8 +1,10 @@
 """The runner: engines, MPI ranks, failures, and what counts as finished."""
+import os
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -33,6 +35,21 @@ def test_lammps_ranks_run_one_thread_each(run_scene, monkeypatch):
     monkeypatch.setenv("OMP_NUM_THREADS", "2")
     rundir = run_scene("collision", "lammps", np=2)
     assert "2 MPI tasks x 1 OpenMP threads" in (rundir / "screen.log").read_text()
+
+
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: nothing to share")
+def test_liggghts_runs_side_by_side_do_not_share_a_core():
+    """OpenMPI binds a run's rank 0 to core 0 unless told not to: two
+    1-rank LIGGGHTS runs side by side would then share that core. A
+    process started by the runner's launcher may run on every core."""
+    from workflow import run as wr
+    if not Path(wr.OPENMPI_MPIRUN).exists():
+        pytest.skip("no OpenMPI (make liggghts)")
+    out = subprocess.run(wr.openmpi_launcher(1) + ["cat", "/proc/self/status"],
+                         capture_output=True, text=True, timeout=60).stdout
+    allowed = next(line.split()[1] for line in out.splitlines()
+                   if line.startswith("Cpus_allowed_list"))
+    assert allowed == f"0-{os.cpu_count() - 1}", allowed
 
 
 @pytest.mark.engine

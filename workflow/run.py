@@ -147,11 +147,19 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         # the message would die in the stdio buffer, so stdout is line-buffered.
         exe = ["stdbuf", "-oL", "-eL", LIGGGHTS, "-in", str(deck),
                "-log", "none"]
-        launcher = [OPENMPI_MPIRUN, "--allow-run-as-root", "--oversubscribe",
-                    "-np", str(np_ranks)]
+        launcher = openmpi_launcher(np_ranks)
         # containers often forbid the cross-memory attach OpenMPI tries first
         env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
     return launcher + exe + var_args, env
+
+
+def openmpi_launcher(np_ranks: int) -> list[str]:
+    """OpenMPI's mpirun for LIGGGHTS. Unbound: by default each mpirun binds
+    its rank 0 to core 0, so two runs side by side (CORES) shared one core
+    and each took twice as long (measured: two 1-rank settling runs 13.5 s
+    together, 7.7 s unbound, 6.1 s alone)."""
+    return [OPENMPI_MPIRUN, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
+            "-np", str(np_ranks)]
 
 
 def hard_disk_inputs(deck: Path, variables: dict[str, str]) -> dict[str, str]:
