@@ -65,12 +65,8 @@ def vibrate_numbers(d: Path) -> dict:
     count = paper.VIBRATED_COLLISIONS[key]
     s, traj, model, scene = vibration.load(d)
     rate = vibration.window_collision_rate(d)
-    n = traj.n_atoms
-    # the paper's count of collisions, each of two disks: N rate / 2 per T
-    t_count = count / (0.5 * n * rate) if rate > 0 else float("nan")
-    # over the floor period centred there: at omega = 22 the temperature
-    # swings with the phase (analysis.vibration.over_a_period)
-    T_at = vibration.over_a_period(s["t"], s["temperature"], t_count, float(scene["omega"]))
+    t_count, T_at = vibration.at_collision_count(s["t"], s["temperature"], float(scene["omega"]),
+                                                 count, traj.n_atoms, rate)
     return {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
             f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
             f"t_count_{key}": (t_count, None)}

@@ -71,6 +71,20 @@ def over_a_period(t: np.ndarray, values: np.ndarray, t0: float, omega: float) ->
     return float(values[near].mean())
 
 
+def at_collision_count(t: np.ndarray, temperature: np.ndarray, omega: float, count: float,
+                       n_disks: int, rate: float) -> tuple[float, float]:
+    """(t_count [T], kT there [M L^2/T^2]): when a bed of n_disks, each
+    colliding `rate` times per unit time [1/T], has had `count` collisions
+    (each of two disks: N rate / 2 of them per T), and its temperature over
+    the floor period centred there (over_a_period). The paper quotes its
+    vibrated beds' final temperatures after a count of collisions. nan, nan
+    without collisions; kT nan when the run ends before the count."""
+    if not rate > 0:
+        return float("nan"), float("nan")
+    t_count = count / (0.5 * n_disks * rate)
+    return t_count, over_a_period(t, temperature, t_count, omega)
+
+
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:
     """Edges of horizontal slabs bin_D diameters thick from 0 up to (at
     least) height [L]."""

@@ -14,7 +14,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import paper, trajectory, vibration
+from analysis import fidelity, paper, trajectory, vibration
 from analysis.results import ensemble
 from scripts import figio
 
@@ -22,7 +22,7 @@ FLOOR_COLOURS = {"stationary": "#1f77b4", "moving": "#d62728"}
 HOLED = "stationary, 5 D hole"
 # the numbers a floor's beds are averaged over
 AVERAGED = ("collision_events_rate", "T_initial", "T_final", "expansion", "com_expansion",
-            "collision_rate")
+            "collision_rate", "t_paper_count", "T_at_paper_count")
 
 
 def load(runs: dict) -> dict:
@@ -42,9 +42,20 @@ def load(runs: dict) -> dict:
 
 
 def averaged(members: list) -> dict:
-    """A floor's numbers over its beds (analysis.results.ensemble)."""
-    rows = [{**m[0], "collision_events_rate": vibration.window_collision_rate(m[4]),
-             "collision_rate": m[0]["collision_rate_mean"]} for m in members]
+    """A floor's numbers over its beds (analysis.results.ensemble), with
+    each bed's temperature after the paper's count of collisions (at its
+    own collision rate, analysis.vibration.at_collision_count): the paper
+    quotes its final temperatures so, not as late means."""
+    rows = []
+    for s, traj, model, scene, d in members:
+        rate = vibration.window_collision_rate(d)
+        count = paper.VIBRATED_COLLISIONS[fidelity.regime_key(scene)]
+        t_count, T_count = vibration.at_collision_count(s["t"], s["temperature"],
+                                                        float(scene["omega"]), count,
+                                                        traj.n_atoms, rate)
+        rows.append({**s, "collision_events_rate": rate,
+                     "collision_rate": s["collision_rate_mean"],
+                     "t_paper_count": t_count, "T_at_paper_count": T_count})
     return ensemble(rows, AVERAGED)
 
 
@@ -95,6 +106,11 @@ def floor_entry(row, k: int, members: list, floor: str) -> dict:
     row[4].plot(s["t"], s["com_height"], color=c, ls=":", label=f"{floor}: centre of mass")
     mean = averaged(members)
     events = mean["collision_events_rate"]
+    if floor == "stationary" and np.isfinite(mean["T_at_paper_count"]):
+        count = paper.VIBRATED_COLLISIONS[fidelity.regime_key(scene)]
+        row[4].axvline(mean["t_paper_count"], color="k", ls="--", lw=0.8,
+                       label=f"{count} collisions (stationary): kT "
+                             f"{mean['T_at_paper_count']:.3g}")
     return {"Gamma": s["Gamma"], "omega_tau_c": s["omega_tau_c"],
             "omega_tau_c_events": scene["omega"] / events if events > 0 else float("inf"),
             **mean, "e": model["e"], "e_t": model["e_t"], "g": model["g"],
@@ -125,6 +141,8 @@ def label_row(row, omega: float, A_D: float, headline: dict) -> None:
 
 def regime_entry(row, omega: float, A_D: float, mine: dict) -> dict:
     entry = {"omega": omega, "A_over_D": A_D, "paper": paper.VIBRATED.get(omega),
+             "paper_collisions": paper.VIBRATED_COLLISIONS.get(
+                 fidelity.regime_key({"omega": omega, "A_D": A_D})),
              "floors": {}}
     if HOLED in mine:
         entry["floors"][HOLED] = holed_entry(row[4], mine[HOLED])

@@ -313,3 +313,18 @@ def test_a_value_over_a_floor_period_is_free_of_its_phase():
     assert vibration.over_a_period(coarse, T[::80], 0.5, omega) \
         == pytest.approx(np.interp(0.5, coarse, T[::80]))
     assert np.isnan(vibration.over_a_period(t, T, 2.5, omega))
+
+
+def test_the_papers_count_of_collisions_is_reached_at_n_rate_over_two():
+    """900 disks at 500 collisions per disk per T have 225 000 pair
+    collisions per T: 30 000 of them after 2/15 T, where a bed heating as
+    T = 1 + 10 t reads 1 + 10 (2/15) over the period centred there; a count
+    the run does not reach reads nan, and no collisions give no time."""
+    omega = 3000.0
+    t = np.linspace(0.0, 0.5, 5001)
+    t_count, T_count = vibration.at_collision_count(t, 1.0 + 10.0 * t, omega, 30000, 900, 500.0)
+    assert t_count == pytest.approx(2.0 / 15.0)
+    assert T_count == pytest.approx(1.0 + 10.0 * 2.0 / 15.0, rel=1e-3)
+    late, T_late = vibration.at_collision_count(t, 1.0 + 10.0 * t, omega, 150000, 900, 500.0)
+    assert late == pytest.approx(2.0 / 3.0) and np.isnan(T_late)
+    assert all(np.isnan(vibration.at_collision_count(t, t, omega, 30000, 900, 0.0)))
