@@ -3,8 +3,8 @@ ranks, against LAMMPS's own benchmarks as published and this machine.
 
     make bench   (python -m workflow.build bench, one run at a time, rerun)
 
-Roles (workflow/plans/bench.py): `LABEL/NP`, every configuration on 1 and 2
-ranks: the settling run (LAMMPS gran/hooke, LAMMPS pair granular with the
+Roles (workflow/plans/bench.py): `LABEL/NP/REPEAT`, every configuration on
+its ranks (1, and 2 for some), REPEATS times: the settling run (LAMMPS gran/hooke, LAMMPS pair granular with the
 same frictionless contact, LIGGGHTS hooke/stiffness), the constant-head
 silo at the size of `make beverloo`, LAMMPS's bench/in.chute from a flowing
 state, bench/in.lj (the machine's calibration), and the event-driven
@@ -63,21 +63,25 @@ def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
     return out if found else None
 
 
-def slowest_rank(rundir: Path) -> dict | None:
-    """Per section of LAMMPS's timing tables, the slowest rank's seconds
-    over the mean rank's, summed over the run commands (the max column
-    over the avg column): every step waits for the slowest rank, so Pair at
-    1.4 means the faster rank idles for 0.4 of the mean Pair time, and that
-    idling is timed as Comm. None on one rank and for LIGGGHTS, whose
-    tables have no columns per rank."""
+def slowest_rank(rundir: Path, last_only: bool = False) -> dict | None:
+    """Per section of LAMMPS's timing tables (their "MPI task timing
+    breakdown" blocks), the slowest rank's seconds over the mean rank's,
+    summed over the run commands (last_only: the last one): the max column
+    over the avg column. Every step waits for the slowest rank, so Pair at
+    1.4 means the ranks idle on average for 0.4 of the mean Pair time (on
+    2 ranks the faster one for 0.8 of it), timed in their Comm. None on
+    one rank and for LIGGGHTS, whose tables have no columns per rank."""
     text = (Path(rundir) / "screen.log").read_text(errors="replace")
     if re.search(r" on 1 procs for", text):
         return None
+    blocks = re.findall(r"^MPI task timing breakdown:\n(.*?)(?:\n\s*\n|\Z)", text,
+                        flags=re.M | re.S)
     mean, slowest = {}, {}
-    for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify)\s*\|\s*([\d.eE+-]+)\s*\|"
-                         r"\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)", text, flags=re.M):
-        mean[m.group(1)] = mean.get(m.group(1), 0.0) + float(m.group(3))
-        slowest[m.group(1)] = slowest.get(m.group(1), 0.0) + float(m.group(4))
+    for block in blocks[-1:] if last_only else blocks:
+        for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify)\s*\|\s*([\d.eE+-]+)\s*\|"
+                             r"\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)", block, flags=re.M):
+            mean[m.group(1)] = mean.get(m.group(1), 0.0) + float(m.group(3))
+            slowest[m.group(1)] = slowest.get(m.group(1), 0.0) + float(m.group(4))
     return {k: slowest[k] / mean[k] for k in mean if mean[k] > 0} or None
 
 
@@ -108,7 +112,7 @@ def measure(rundir: Path, label: str) -> dict:
             "loop_seconds": seconds, "wall_seconds": record["wall_seconds"],
             "atom_steps_per_second": atom_steps / seconds,
             "timing_breakdown_seconds": breakdown(rundir, timed_last), **neighbours(rundir),
-            "slowest_rank_over_mean": slowest_rank(rundir),
+            "slowest_rank_over_mean": slowest_rank(rundir, timed_last),
             "run": params["name"]}
 
 
@@ -145,9 +149,9 @@ def measure_events(rundir: Path, label: str) -> dict:
 
 def median_runs(rows: list[dict], rate: str) -> list[dict]:
     """One row per configuration and rank count: its median repeat by
-    `rate` (the lower middle one of an even count), with every repeat's
-    rate in run order (`rate`_repeats), their least and greatest
-    (`rate`_range) and their count (repeats)."""
+    `rate` (of an even count, the slower of the middle two), with every
+    repeat's rate in repeat order (`rate`_repeats), their least and
+    greatest (`rate`_range) and their count (repeats)."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault((r["configuration"], r["np"]), []).append(r)
@@ -163,9 +167,12 @@ def median_runs(rows: list[dict], rate: str) -> list[dict]:
 
 def goal_verdict(ratios: list[float], goal: float = 1.0) -> str:
     """'met' when every repeat reaches the goal, 'not met' when none does,
-    'unresolved' when the repeats fall on both sides of it or there is only
-    one (a single run's rate moves by up to 40% on a shared machine)."""
-    if len(ratios) < 2 or min(ratios) < goal <= max(ratios):
+    'unresolved' when the repeats fall on both sides of it, 'one run' when
+    there is only one (a single run's rate moves by up to 40% on a shared
+    machine: it decides nothing)."""
+    if len(ratios) < 2:
+        return "one run"
+    if min(ratios) < goal <= max(ratios):
         return "unresolved"
     return "met" if min(ratios) >= goal else "not met"
 
@@ -191,7 +198,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
             ratios = [x / units["chute_lj_scaled"] for x in r["atom_steps_per_second_repeats"]]
             r["over_chute_lj_scaled"] = r["atom_steps_per_second"] / units["chute_lj_scaled"]
             r["over_chute_lj_scaled_range"] = [min(ratios), max(ratios)]
-            r["goal"] = goal_verdict(ratios)
+            if r["scene"] != "bench_lj":       # the calibration has no goal
+                r["goal"] = goal_verdict(ratios)
         else:
             r["over_chute_lj_scaled"] = None
         pub = PUBLISHED.get(r["scene"])

@@ -145,10 +145,10 @@ def test_the_history_pair_refuses_a_model_it_does_not_hold(inputs):
         schema.Run.make("hopper", {**inputs, "lammps_pair": "history"})
 
 
-def test_repeats_are_the_same_run_taking_turns():
-    """REPEATS=2: every configuration twice, every first run before any
-    second; a repeat has a directory of its own, the same engine inputs
-    and the same bed, and repeat reaches no engine."""
+def test_repeats_are_the_same_run_in_directories_of_their_own():
+    """REPEATS=2: every configuration twice; a repeat has a directory of
+    its own, the same engine inputs and the same bed, and repeat reaches no
+    engine (the order they run in: tests/test_scheduling.py)."""
     fig = figures.figure("bench")
     pairs = figures.manifest(fig, {"repeats": "2"})
     roles = [role for role, _ in pairs]
@@ -173,16 +173,21 @@ def test_median_repeat_and_the_goals_verdict():
     assert bench.goal_verdict([1.0, 1.2, 1.1]) == "met"
     assert bench.goal_verdict([0.5, 0.99]) == "not met"
     assert bench.goal_verdict([0.9, 1.1]) == "unresolved"
-    assert bench.goal_verdict([1.5]) == "unresolved"            # one run decides nothing
+    assert bench.goal_verdict([1.5]) == "one run"               # it decides nothing
 
 
 def _table(pair_min, pair_avg, pair_max):
     return (f"Loop time of 1.0 on 2 procs for 100 steps with 10 atoms\n\n"
+            "MPI task timing breakdown:\n"
             "Section |  min time  |  avg time  |  max time  |%varavg| %total\n"
             "---------------------------------------------------------------\n"
             f"Pair    | {pair_min} | {pair_avg} | {pair_max} |  1.0 | 50.00\n"
             "Comm    | 0.1 | 0.3 | 0.5 |  1.0 | 30.00\n"
-            "Other   |            | 0.1        |            |       | 10.00\n")
+            "Other   |            | 0.1        |            |       | 10.00\n\n"
+            # a table of another kind, which is not the ranks'
+            "Thread timing breakdown (MPI rank 0):\n"
+            "Section |  min time  |  avg time  |  max time  |%varavg| %total\n"
+            "Pair    | 9.0 | 9.0 | 99.0 |  1.0 | 50.00\n\n")
 
 
 def test_slowest_rank_over_the_mean(tmp_path):
@@ -191,5 +196,6 @@ def test_slowest_rank_over_the_mean(tmp_path):
     (tmp_path / "screen.log").write_text(_table(0.5, 1.0, 1.5) + _table(1.5, 2.0, 2.5))
     spread = bench.slowest_rank(tmp_path)
     assert spread["Pair"] == pytest.approx(4.0 / 3.0) and spread["Comm"] == pytest.approx(5 / 3)
+    assert bench.slowest_rank(tmp_path, last_only=True)["Pair"] == pytest.approx(2.5 / 2.0)
     (tmp_path / "screen.log").write_text(_table(1.0, 1.0, 1.0).replace("2 procs", "1 procs"))
     assert bench.slowest_rank(tmp_path) is None

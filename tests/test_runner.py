@@ -37,7 +37,7 @@ def test_lammps_ranks_run_one_thread_each(run_scene, monkeypatch):
     assert "2 MPI tasks x 1 OpenMP threads" in (rundir / "screen.log").read_text()
 
 
-@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: nothing to share")
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="one core: nothing to share")
 def test_liggghts_runs_side_by_side_do_not_share_a_core():
     """OpenMPI binds a run's rank 0 to core 0 unless told not to: two
     1-rank LIGGGHTS runs side by side would then share that core. A
@@ -49,7 +49,11 @@ def test_liggghts_runs_side_by_side_do_not_share_a_core():
                          capture_output=True, text=True, timeout=60).stdout
     allowed = next(line.split()[1] for line in out.splitlines()
                    if line.startswith("Cpus_allowed_list"))
-    assert allowed == f"0-{os.cpu_count() - 1}", allowed
+    cores = set()
+    for part in allowed.split(","):
+        lo, _, hi = part.partition("-")
+        cores |= set(range(int(lo), int(hi or lo) + 1))
+    assert cores == os.sched_getaffinity(0), allowed
 
 
 @pytest.mark.engine

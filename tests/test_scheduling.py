@@ -88,3 +88,18 @@ def test_a_failed_tier_keeps_the_completed_record(tmp_path):
     again = {**done, "wall_seconds": 600.0}
     bench_tiers.save(stem, [again])
     assert json.loads(stem.with_suffix(".json").read_text())["tiers"] == [again]
+
+
+def test_the_repeats_of_timed_runs_take_turns(tmp_path):
+    """make bench's second repeats start after every first one, the third
+    after every second, whatever their chains: a long first repeat before
+    a short second one, a second before any third."""
+    path = record(tmp_path, {BED: 10.0, LONG: 40.0, SHORT: 20.0})
+    first = [scheduling.run_priority("hopper", "a~7", path),
+             scheduling.run_priority("vibrate", "default", path)]
+    second = [scheduling.run_priority("settle", "D~0.025_repeat~2", path),
+              scheduling.run_priority("hopper", "a~7_repeat~2", path)]
+    third = [scheduling.run_priority("hopper", "a~7_repeat~3", path)]
+    assert min(first) > max(second) and min(second) > max(third)
+    assert scheduling.run_priority("vibrate", "default", path) \
+        - scheduling.run_priority("vibrate", "repeat~2", path) == scheduling.REPEAT_STEP

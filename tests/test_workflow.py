@@ -176,6 +176,17 @@ def test_the_bench_keeps_its_one_core_under_makes_cores():
     assert args.cores == "2"
 
 
+@pytest.mark.parametrize("settings", ["REPEAT=2", "bed.repeat=2", "record_failure=1"])
+def test_the_plans_own_runner_inputs_are_no_settings(settings):
+    """repeat and record_failure name runs that only a figure's plan makes
+    (make bench's repeats, a sweep's failures recorded): as settings they
+    would make copies of a figure's runs, or skip its deck's guards."""
+    with pytest.raises(figures.SettingError, match="set by a figure's plan"):
+        build.figure_targets(["fig6"], build.settings_from(settings, None), "figures")
+    with pytest.raises(figures.SettingError, match="set by a figure's plan"):
+        build.run_target("hopper/a~7", build.settings_from(settings, None))
+
+
 def test_a_setting_no_figure_takes_is_refused():
     with pytest.raises(figures.SettingError, match="changes none"):
         build.figure_targets(["fig1"], build.settings_from("HOLES=8", None), "figures")

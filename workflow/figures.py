@@ -208,6 +208,9 @@ def canonical_settings(raw: dict[str, str], source: str = "the command line") ->
             raise SettingError(f"{key} in {source}: {key} is make's own variable, not a "
                                f"setting of the runs; give it on the make command line")
         for name in _deck_names(key, raw):
+            if name.removeprefix(schema.UPSTREAM_PREFIX) in PLAN_ONLY:
+                raise SettingError(f"{key} in {source}: {name} is set by a figure's plan "
+                                   "(make bench's repeats: REPEATS), not as a setting")
             text = canonical_value(name, value)
             if name in out and out[name] != text:
                 raise SettingError(

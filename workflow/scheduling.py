@@ -90,12 +90,29 @@ def _chains(path: Path = RECORD) -> tuple[dict[str, float], dict[str, float]]:
     return chains, {s: statistics.median(v) for s, v in by_scene.items()}
 
 
+# a later repeat of a timed run (make bench) waits for every earlier one,
+# whatever its chain: the repeats take turns, so that a slow spell of the
+# machine falls on several configurations, not on one configuration's
+# every repeat (no chain is near this many seconds)
+REPEAT_STEP = 1.0e6
+
+
 def run_priority(scene: str, name: str, path: Path = RECORD) -> float:
     """The priority of the run SCENE/NAME: the seconds of its longest chain
     (recorded), else the median chain of its scene's recorded runs (a new
-    bed waits for discharges like the recorded beds), else 0."""
+    bed waits for discharges like the recorded beds), else 0; REPEAT_STEP
+    less for each earlier repeat of it."""
     chains, medians = _chains(path)
-    return round(chains.get(f"{scene}/{name}", medians.get(scene, 0.0)), 2)
+    seconds = round(chains.get(f"{scene}/{name}", medians.get(scene, 0.0)), 2)
+    return seconds - REPEAT_STEP * (repeat_of(name) - 1)
+
+
+def repeat_of(name: str) -> int:
+    """Which repeat of a timed run the run NAME is (1: none given)."""
+    try:
+        return int(schema.parse_name(name).get("repeat", 1))
+    except (schema.ParameterError, ValueError):
+        return 1
 
 
 def figure_priority(figure: str, path: Path = RECORD) -> float:

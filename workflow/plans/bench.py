@@ -66,10 +66,10 @@ REPEATS = 3
 
 
 def plan(settings: dict) -> list[Plan]:
-    """Every configuration on its ranks, `repeats` times: the repeats take
-    turns (the first of every configuration, then the second, ...), so
-    that a slow spell of the machine falls on several configurations rather
-    than on one configuration's every repeat."""
+    """Every configuration on its ranks, `repeats` times (the repeats take
+    turns: workflow/scheduling.py starts a second repeat only after every
+    first one, so that a slow spell of the machine falls on several
+    configurations rather than on one configuration's every repeat)."""
     return [Plan(scene, {**inputs, "np": n, **({"repeat": k} if k > 1 else {})},
                  ALL_PINNED | {"np"}, f"{label}/{n}/{k}")
             for k in range(1, int(settings["repeats"]) + 1)
