@@ -36,6 +36,9 @@ PUBLISHED = {
                  "neighbours_per_atom": 37.588531, "neighbour_builds_per_100_steps": 5},
 }
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
+# a row of LAMMPS's timing table: section, min, avg, max (Other: avg alone)
+LAMMPS_ROW = re.compile(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)?"
+                        r"\s*\|\s*([\d.eE+-]+)(?:\s*\|\s*([\d.eE+-]+))?", re.M)
 
 
 def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
@@ -52,8 +55,7 @@ def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
     out = {k: 0.0 for k in SECTIONS}
     found = False
     for table in tables[-1:] if last_only else tables:
-        for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+-]+)?"
-                             r"\s*\|\s*([\d.eE+-]+)", table, flags=re.M):
+        for m in LAMMPS_ROW.finditer(table):
             out[m.group(1)] += float(m.group(3))        # the avg column
             found = True
         for m in re.finditer(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = ([\d.eE+-]+)",
@@ -78,8 +80,9 @@ def slowest_rank(rundir: Path, last_only: bool = False) -> dict | None:
                         flags=re.M | re.S)
     mean, slowest = {}, {}
     for block in blocks[-1:] if last_only else blocks:
-        for m in re.finditer(r"^(Pair|Neigh|Comm|Output|Modify)\s*\|\s*([\d.eE+-]+)\s*\|"
-                             r"\s*([\d.eE+-]+)\s*\|\s*([\d.eE+-]+)", block, flags=re.M):
+        for m in LAMMPS_ROW.finditer(block):
+            if m.group(4) is None:          # Other: no column per rank
+                continue
             mean[m.group(1)] = mean.get(m.group(1), 0.0) + float(m.group(3))
             slowest[m.group(1)] = slowest.get(m.group(1), 0.0) + float(m.group(4))
     return {k: slowest[k] / mean[k] for k in mean if mean[k] > 0} or None
