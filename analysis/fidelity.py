@@ -60,6 +60,16 @@ def regime_key(values: dict) -> str:
     return "22" if omega == 22 else f"3000_{A:g}"
 
 
+def paper_collisions(values: dict) -> int | None:
+    """The paper's count of collisions after which it quotes the final
+    temperature of its vibrated run at these omega and A_D; None at any
+    other omega or A_D (a run of none of the paper's regimes)."""
+    ref = paper.VIBRATED.get(float(values["omega"]))
+    if ref is None or float(values["A_D"]) not in ref["A_over_D"]:
+        return None
+    return paper.VIBRATED_COLLISIONS[regime_key(values)]
+
+
 def vibrate_numbers(d: Path) -> dict:
     key = regime_key(trajectory.read_run(d)["inputs"])
     count = paper.VIBRATED_COLLISIONS[key]

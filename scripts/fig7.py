@@ -41,25 +41,26 @@ def load(runs: dict) -> dict:
     return out
 
 
-def averaged(members: list) -> dict:
+def averaged(members: list, count: int | None) -> dict:
     """A floor's numbers over its beds (analysis.results.ensemble), with
-    each bed's temperature after the paper's count of collisions (at its
+    each bed's temperature after the paper's `count` of collisions (at its
     own collision rate, analysis.vibration.at_collision_count): the paper
-    quotes its final temperatures so, not as late means."""
+    quotes its final temperatures so, not as late means (nan where the
+    regime is none of the paper's: count None)."""
     rows = []
     for s, traj, model, scene, d in members:
         rate = vibration.window_collision_rate(d)
-        count = paper.VIBRATED_COLLISIONS[fidelity.regime_key(scene)]
-        t_count, T_count = vibration.at_collision_count(s["t"], s["temperature"],
-                                                        float(scene["omega"]), count,
-                                                        traj.n_atoms, rate)
+        t_count, T_count = (vibration.at_collision_count(s["t"], s["temperature"],
+                                                         float(scene["omega"]), count,
+                                                         traj.n_atoms, rate)
+                            if count else (float("nan"), float("nan")))
         rows.append({**s, "collision_events_rate": rate,
                      "collision_rate": s["collision_rate_mean"],
                      "t_paper_count": t_count, "T_at_paper_count": T_count})
     return ensemble(rows, AVERAGED)
 
 
-def holed_entry(ax_time, members: list) -> dict:
+def holed_entry(ax_time, members: list, count: int | None) -> dict:
     """The holed floor's numbers (over its beds) and the first bed's height
     (no snapshot)."""
     s, traj, model, scene, d = members[0]
@@ -68,7 +69,7 @@ def holed_entry(ax_time, members: list) -> dict:
     return {"Gamma": s["Gamma"], "disks_out": [m[0]["disks_out"] for m in members],
             "a_over_D": int(hole) if hole.is_integer() else hole,
             "t": s["t"], "bed_height": s["bed_height"], "temperature": s["temperature"],
-            **averaged(members)}
+            **averaged(members, count)}
 
 
 def draw_floor(ax, loaded, floor: str) -> None:
@@ -87,7 +88,7 @@ def draw_floor(ax, loaded, floor: str) -> None:
                  + f"kT {s['T_initial']:.2g} -> {s['T_final']:.2g}", fontsize=9)
 
 
-def floor_entry(row, k: int, members: list, floor: str) -> dict:
+def floor_entry(row, k: int, members: list, floor: str, count: int | None) -> dict:
     """One floor of a regime: the first bed's snapshot, profiles and bed
     height drawn, its numbers (over the beds) returned."""
     loaded = members[0]
@@ -104,10 +105,9 @@ def floor_entry(row, k: int, members: list, floor: str) -> dict:
     row[3].plot(prof["temperature"], prof["y"], color=c, label=floor)
     row[4].plot(s["t"], s["bed_height"], color=c, label=f"{floor}: bed height")
     row[4].plot(s["t"], s["com_height"], color=c, ls=":", label=f"{floor}: centre of mass")
-    mean = averaged(members)
+    mean = averaged(members, count)
     events = mean["collision_events_rate"]
     if floor == "stationary" and np.isfinite(mean["T_at_paper_count"]):
-        count = paper.VIBRATED_COLLISIONS[fidelity.regime_key(scene)]
         row[4].axvline(mean["t_paper_count"], color="k", ls="--", lw=0.8,
                        label=f"{count} collisions (stationary): kT "
                              f"{mean['T_at_paper_count']:.3g}")
@@ -140,17 +140,16 @@ def label_row(row, omega: float, A_D: float, headline: dict) -> None:
 
 
 def regime_entry(row, omega: float, A_D: float, mine: dict) -> dict:
+    count = fidelity.paper_collisions({"omega": omega, "A_D": A_D})
     entry = {"omega": omega, "A_over_D": A_D, "paper": paper.VIBRATED.get(omega),
-             "paper_collisions": paper.VIBRATED_COLLISIONS.get(
-                 fidelity.regime_key({"omega": omega, "A_D": A_D})),
-             "floors": {}}
+             "paper_collisions": count, "floors": {}}
     if HOLED in mine:
-        entry["floors"][HOLED] = holed_entry(row[4], mine[HOLED])
+        entry["floors"][HOLED] = holed_entry(row[4], mine[HOLED], count)
     for k, floor in enumerate(("stationary", "moving")):
         if floor not in mine:
             row[k].set_visible(False)
             continue
-        entry["floors"][floor] = floor_entry(row, k, mine[floor], floor)
+        entry["floors"][floor] = floor_entry(row, k, mine[floor], floor, count)
     # the regime's headline numbers: the paper's (stationary) floor model
     headline = entry["floors"].get("stationary") or next(iter(entry["floors"].values()))
     entry.update({k: headline[k] for k in

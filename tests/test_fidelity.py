@@ -55,3 +55,13 @@ def test_a_scenes_best_D_carries_its_error_and_resolution():
             ours[key][D]["error"] = abs(table[key][0]) * 0.3
     g = fidelity.group_fits(fidelity.rows(ours, [0.02, 0.03]), [0.02, 0.03])["settling"]
     assert g["best_D"] == 0.03 and not g["best_D_resolved"]
+
+
+@pytest.mark.parametrize("omega,A_D,count", [(3000, 0.1, 30000), (3000, 0.2, 30000),
+                                             (22, 11.5, 150000), (50, 0.1, None),
+                                             (3000, 0.3, None), (22, 2.0, None)])
+def test_the_papers_count_of_collisions_belongs_to_its_regimes_alone(omega, A_D, count):
+    """The paper states its collision counts for its two vibrated regimes
+    (fig 7's caption); a vibrated bed at another omega or amplitude (make
+    fig7 OMEGA=50) has none to be read at."""
+    assert fidelity.paper_collisions({"omega": omega, "A_D": A_D}) == count
