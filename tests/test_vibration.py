@@ -328,3 +328,26 @@ def test_the_papers_count_of_collisions_is_reached_at_n_rate_over_two():
     late, T_late = vibration.at_collision_count(t, 1.0 + 10.0 * t, omega, 150000, 900, 500.0)
     assert late == pytest.approx(2.0 / 3.0) and np.isnan(T_late)
     assert all(np.isnan(vibration.at_collision_count(t, t, omega, 30000, 900, 0.0)))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+@pytest.mark.parametrize("v_in, phase", [(8.0, 0.25), (2.0, 0.75)])
+def test_a_kick_is_whole_in_a_run_cut_without_setups(run_scene, engine, v_in, phase):
+    """The stationary floor's kick is a force of one step, half of it
+    spent in that step's second half-step and half in the next one's first.
+    The same steps cut into runs without their setup (pre no: the LAMMPS
+    vibrated bed runs so between two updates of its wall band) keep it
+    whole: cut every 1, 2 and 3 steps, so that a cut falls right after the
+    kick's step, the disk leaves as from one run, within 1e-9 of its speed;
+    the kick itself (v_in = 8) and the floor that only stops the disk
+    (v_in = 2 against a receding floor). (A run that sets up, pre yes,
+    recomputes the forces of its first step: that fails here.)"""
+    def v_out(**cut):
+        rundir = run_scene("floor_kick", engine, A_D=0.5, omega=200.0, floor="stationary",
+                           v_in=v_in, phase=phase, **cut)
+        _, traj = trajectory.load_run(rundir)
+        return traj.steps[-1], traj.vel[-1, 0, 1]
+    whole = v_out()
+    for steps in (1, 2, 3):
+        cut = v_out(part_steps=steps)
+        assert cut[0] == whole[0] and cut[1] == pytest.approx(whole[1], abs=1e-9 * max(v_in, 1.0))
