@@ -330,20 +330,20 @@ def test_the_papers_count_of_collisions_is_reached_at_n_rate_over_two():
     assert all(np.isnan(vibration.at_collision_count(t, t, omega, 30000, 900, 0.0)))
 
 
-@pytest.mark.parametrize("engine", ENGINES)
 @pytest.mark.parametrize("v_in, phase", [(8.0, 0.25), (2.0, 0.75)])
-def test_a_kick_is_whole_in_a_run_cut_without_setups(run_scene, engine, v_in, phase):
+def test_a_kick_is_whole_in_a_run_cut_without_setups(run_scene, v_in, phase):
     """The stationary floor's kick is a force of one step, half of it
     spent in that step's second half-step and half in the next one's first.
-    The same steps cut into runs without their setup (pre no: the LAMMPS
-    vibrated bed runs so between two updates of its wall band) keep it
-    whole: cut every 1, 2 and 3 steps, so that a cut falls right after the
-    kick's step, the disk leaves as from one run, within 1e-9 of its speed;
-    the kick itself (v_in = 8) and the floor that only stops the disk
-    (v_in = 2 against a receding floor). (A run that sets up, pre yes,
-    recomputes the forces of its first step: that fails here.)"""
+    LAMMPS's vibrated bed runs its steps in parts without their setup
+    (pre no, decks/lammps/wall_band_run.in, between two updates of its wall
+    band), which keep it whole: parts of 1, 2 and 3 steps, so that a cut
+    falls right after the kick's step, and the disk leaves as from one run,
+    within 1e-9 of its speed; the kick itself (v_in = 8) and the floor that
+    only stops the disk (v_in = 2 against a receding floor). (Parts that
+    set up, pre yes, recompute the forces of the step they start from:
+    that fails here.)"""
     def v_out(**cut):
-        rundir = run_scene("floor_kick", engine, A_D=0.5, omega=200.0, floor="stationary",
+        rundir = run_scene("floor_kick", "lammps", A_D=0.5, omega=200.0, floor="stationary",
                            v_in=v_in, phase=phase, **cut)
         _, traj = trajectory.load_run(rundir)
         return traj.steps[-1], traj.vel[-1, 0, 1]
