@@ -4,6 +4,7 @@ rolling damping, LIGGGHTS `rolling_friction epsd2`, which is that model
 (a rolling spring kt R*^2 capped at mu_roll R* Fn)."""
 import numpy as np
 import pytest
+from scipy import stats
 
 from analysis import hopper, settling, surface, trajectory
 from conftest import ENGINES, SETTLED_D
@@ -44,32 +45,63 @@ def pile_angle(rundir) -> tuple[float, int]:
     return (float(np.mean(flanks)) if flanks else 0.0), int(play.sum())
 
 
+# A single drain's pile scatters by several degrees from one draw to the
+# next (the repose study's five beds at mu_roll 0.2: 25-37 degrees), more
+# than the differences looked for here: each pile is drained from the one
+# settled bed five times, its velocities jittered before the hole opens,
+# and the tests compare means over the draws against the standard error of
+# their difference.
+PILE_MU_ROLL = (0.0, 0.05, 0.2)
+PILE_JITTER, PILE_SEEDS = 0.5, (100003, 100019, 100043, 100057, 100069)
+
+
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_resting_pile_keeps_a_slope_that_grows_with_mu_roll(shared_scene, engine):
     """A disordered bed (400 polydisperse disks) drained through a 10 D hole
     with sliding friction: without rolling resistance the piles roll away
-    (measured: 12-14 of 400 disks left, slopes of 0.5-3 degrees); with it
-    they stop and keep a slope, steeper for the larger mu_roll (measured:
-    17-18 degrees at mu_roll 0.05, 29-30 at 0.2, on both engines)."""
-    angles = {mu_roll: pile_angle(pile(shared_scene, engine, mu_roll))
-              for mu_roll in PILE_MU_ROLL}
-    assert angles[0.0][0] < 10.0, angles
-    assert angles[0.05][0] > angles[0.0][0] + 5.0, angles
-    assert angles[0.2][0] > angles[0.05][0] + 5.0, angles
-    assert angles[0.2][1] > 3 * angles[0.0][1], angles
+    (flank angle below 10 degrees on the mean); with it they stop and keep a
+    slope, steeper for the larger mu_roll by more than twice the standard
+    error of the difference, and hold more disks. Measured, means of the
+    five draws +- their standard errors at mu_roll 0, 0.05, 0.2: LAMMPS
+    1.6 +- 1.2, 18.8 +- 1.8, 28.0 +- 2.1 degrees, LIGGGHTS 1.2 +- 1.2,
+    16.1 +- 1.9, 29.3 +- 0.7 (twice the standard error of the smallest
+    step: 5.5 degrees); 10-16, 51-67, 91-105 disks left."""
+    angle, left = {}, {}
+    for mu_roll in PILE_MU_ROLL:
+        draws = piles(shared_scene, engine, mu_roll)
+        angle[mu_roll], left[mu_roll] = draws[:, 0], draws[:, 1]
+    assert angle[0.0].mean() < 10.0, angle
+    assert steeper(angle[0.05], angle[0.0]), angle
+    assert steeper(angle[0.2], angle[0.05]), angle
+    assert left[0.2].mean() > 3 * left[0.0].mean(), left
 
 
 def test_engines_agree_on_the_pile(shared_scene):
-    """The two engines' piles at mu_roll = 0.2 (measured: 29.6 and 29.0
-    degrees) within 5 degrees."""
-    a, b = (pile_angle(pile(shared_scene, e, 0.2))[0] for e in ENGINES)
-    assert abs(a - b) < 5.0, (a, b)
+    """The two engines' piles at mu_roll = 0.2 agree: their means over the
+    draws differ by less than the 99% two-sided Student-t bound of the
+    difference (Welch's degrees of freedom; measured: 28.0 +- 2.1 and
+    29.3 +- 0.7 degrees, a bound of about 9)."""
+    a, b = (piles(shared_scene, e, 0.2)[:, 0] for e in ENGINES)
+    se_a, se_b = (x.std(ddof=1) / np.sqrt(len(x)) for x in (a, b))
+    dof = (se_a**2 + se_b**2) ** 2 / (se_a**4 / (len(a) - 1) + se_b**4 / (len(b) - 1))
+    bound = stats.t.ppf(0.995, dof) * np.hypot(se_a, se_b)
+    assert abs(a.mean() - b.mean()) < bound, (a, b, bound)
 
 
-PILE_MU_ROLL = (0.0, 0.05, 0.2)
+def steeper(a: np.ndarray, b: np.ndarray) -> bool:
+    """The mean of the draws a above that of b by more than twice the
+    standard error of the difference."""
+    se = np.hypot(a.std(ddof=1) / np.sqrt(len(a)), b.std(ddof=1) / np.sqrt(len(b)))
+    return bool(a.mean() - b.mean() > 2 * se)
 
 
-def pile(shared_scene, engine, mu_roll):
+def piles(shared_scene, engine, mu_roll) -> np.ndarray:
+    """(flank angle [deg], disks left) of each jittered drain."""
+    return np.array([pile_angle(pile(shared_scene, engine, mu_roll, seed))
+                     for seed in PILE_SEEDS], dtype=float)
+
+
+def pile(shared_scene, engine, mu_roll, jitter_seed):
     return shared_scene("hopper", engine, bed={"side": 20}, dispersity=0.15,
                         D=SETTLED_D, a=10, mu=MU, mu_wall=MU, mu_roll=mu_roll, t_max=4,
-                        t_quiet=0.1)
+                        t_quiet=0.1, jitter=PILE_JITTER, jitter_seed=jitter_seed)
