@@ -26,6 +26,7 @@ def discharge(raw_engine, tmp_path, bed, neigh_include, t_max):
                               neigh_include=neigh_include, t_max=t_max,
                               frames_per_t=FRAMES_PER_T)
     assert status == 0, text[-2000:]
+    (rundir / "screen.log").write_text(text)
     return rundir, text
 
 
@@ -44,13 +45,12 @@ def test_the_lists_of_the_disks_in_play_move_them_as_the_lists_of_every_disk(
 
 def test_the_lists_are_taken_again_at_each_parking(raw_engine, settled_bed, tmp_path):
     bed = settled_bed("lammps", D=schema.specs("hopper")["D"].default)
-    _, text = discharge(raw_engine, tmp_path, bed, 1, 0.3)
-    lines = text.splitlines()
-    end = [ln for ln in lines if ln.startswith("HOPPER RESULT")]
-    assert len(end) == 1, text[-2000:]
-    n_out = int(end[0].split("n_out")[1].split()[0])
-    n_in = int(end[0].split("n_in")[1].split()[0])
-    listed = [int(ln.split()[0]) for ln in lines if ln.endswith("atoms in group neigh_active")]
+    rundir, text = discharge(raw_engine, tmp_path, bed, 1, 0.3)
+    result = trajectory.read_printed_all(rundir, "HOPPER RESULT")
+    assert len(result) == 1
+    n_out, n_in = int(result[0]["n_out"]), int(result[0]["n_in"])
+    listed = [int(line.split()[0]) for line in text.splitlines()
+              if line.endswith("atoms in group neigh_active")]
     assert 50 < n_out < 900                  # disks have left, parked below the floor
     assert len(listed) > 100 and listed[0] == 900 and listed[-1] == n_in
     # the group only shrinks as disks are parked, never below those in play

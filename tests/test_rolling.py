@@ -4,9 +4,9 @@ rolling damping, LIGGGHTS `rolling_friction epsd2`, which is that model
 (a rolling spring kt R*^2 capped at mu_roll R* Fn)."""
 import numpy as np
 import pytest
-from scipy import stats
 
 from analysis import hopper, settling, surface, trajectory
+from analysis.results import unpaired_difference
 from conftest import ENGINES, SETTLED_D
 
 MU, MU_ROLL, G, V0 = 0.5, 0.05, 40.0, 1.0
@@ -82,17 +82,15 @@ def test_engines_agree_on_the_pile(shared_scene):
     difference (Welch's degrees of freedom; measured: 28.0 +- 2.1 and
     29.3 +- 0.7 degrees, a bound of about 9)."""
     a, b = (piles(shared_scene, e, 0.2)[:, 0] for e in ENGINES)
-    se_a, se_b = (x.std(ddof=1) / np.sqrt(len(x)) for x in (a, b))
-    dof = (se_a**2 + se_b**2) ** 2 / (se_a**4 / (len(a) - 1) + se_b**4 / (len(b) - 1))
-    bound = stats.t.ppf(0.995, dof) * np.hypot(se_a, se_b)
-    assert abs(a.mean() - b.mean()) < bound, (a, b, bound)
+    diff = unpaired_difference(a, b, level=0.99)
+    assert diff["n"] == [len(PILE_SEEDS)] * 2 and not diff["resolved"], (a, b, diff)
 
 
 def steeper(a: np.ndarray, b: np.ndarray) -> bool:
     """The mean of the draws a above that of b by more than twice the
     standard error of the difference."""
-    se = np.hypot(a.std(ddof=1) / np.sqrt(len(a)), b.std(ddof=1) / np.sqrt(len(b)))
-    return bool(a.mean() - b.mean() > 2 * se)
+    diff = unpaired_difference(b, a)
+    return bool(diff["difference"] > 2 * diff["sem"])
 
 
 def piles(shared_scene, engine, mu_roll) -> np.ndarray:
