@@ -37,7 +37,8 @@ points about the fit if that is larger. Cost: the engine's loop seconds
 steps per unit time.
 
 The rule (choose_defaults): per scene, the cheapest swept setting whose
-headline errors all stay within TOLERANCE (or below their noise), inside
+headline errors all stay within TOLERANCE (or below sweep.NOISE_BOUND
+times their noise: not resolved), inside
 the time-step guard, and for the settling bed a spring no softer than those
 of the scenes that read the bed (BED_READERS).
 """
@@ -253,11 +254,17 @@ def references(points: list[dict], reference) -> tuple[dict, dict, dict]:
         if p.get("hard"):
             continue
         for obs in OBSERVABLES[p["scene"]]:
-            n = noise.get(f"{p['scene']}/{obs}", {}).get("relative_noise", 0.0)
+            n = noise_bound(noise, f"{p['scene']}/{obs}")
             err = p["errors"].get(obs, float("nan")) if p["ok"] else float("nan")
             p["errors"][obs] = err
             p["labels"][obs] = sweep.label(err, n)
     return fits, noise, ref
+
+
+def noise_bound(noise: dict, key: str) -> float:
+    """The relative error below which an observable's error is noise:
+    sweep.NOISE_BOUND times its relative noise (0 without a noise)."""
+    return sweep.NOISE_BOUND * noise.get(key, {}).get("relative_noise", 0.0)
 
 
 def gap_from_hard(fit: dict, hard: dict) -> dict:
@@ -320,7 +327,8 @@ BED_READERS = ("hopper",)
 
 def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: dict) -> dict:
     """Per scene and engine: the cheapest swept setting whose headline
-    errors all stay within the tolerance (or below their noise), with
+    errors all stay within the tolerance (or below their noise bound,
+    noise_bound), with
     dt/tc inside the contact model's guard (the restitution of one
     collision: the collision panel) and, for the settling bed, a spring no
     softer than those of the chosen settings of the scenes that read the bed
@@ -337,9 +345,10 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: di
                 continue
             heads = HEADLINE[scene]
             nz = {o: noise.get(f"{scene}/{o}", {}).get("relative_noise", 0.0) for o in heads}
+            bound = {o: noise_bound(noise, f"{scene}/{o}") for o in heads}
 
             def ok(p):
-                return p["ok"] and all(sweep.within(p["errors"][o], tolerance, nz[o])
+                return p["ok"] and all(sweep.within(p["errors"][o], tolerance, bound[o])
                                        for o in heads)
 
             def brief(p):
@@ -372,13 +381,16 @@ def choose_defaults(points: list[dict], noise: dict, tolerance: float, facts: di
             reference = next((p for p in pts if is_setting(p, facts["reference"])), None)
             entry = {
                 "headline": list(heads), "tolerance": tolerance,
-                "rule": "every headline error <= max(tolerance, its relative noise), "
+                "rule": f"every headline error <= max(tolerance, {sweep.NOISE_BOUND:g} x its "
+                        "relative noise), "
                         f"dt/tc <= {max_dt:g} (the time-step guard)"
                         + (", kn >= the bed readers' chosen kn" if scene == "settle" else "")
                         + "; cheapest by " + ("steps per unit time" if scene in RANK_BY_STEPS
                                               else "cost_s_per_tau"),
                 "relative_noise": nz,
-                "resolved": all(nz[o] < tolerance for o in heads),
+                "noise_bound": bound,
+                # the sweep resolves the tolerance where no noise bound exceeds it
+                "resolved": all(bound[o] < tolerance for o in heads),
                 "deck": facts["decks"][scene],
                 "current_default": brief(current),
                 "current_default_within": bool(current and ok(current)),

@@ -21,6 +21,12 @@ import numpy as np
 
 
 VERLET_LIMIT = 2.0 / math.pi  # dt = 2/w0 = (2/pi) tc (e -> 1): Verlet's bound
+# An error below NOISE_BOUND times its noise (one run's scatter about the
+# reference it is measured against) is not resolved: one draw of an exact
+# setting stays within twice its noise about 95% of the time, within once
+# only about 68%, and a rule with two such observables would then refuse an
+# exact setting about every other draw.
+NOISE_BOUND = 2.0
 
 
 # ---- the stiff limit and errors ---------------------------------------------
@@ -77,7 +83,9 @@ def relative_noise(sigma: float, reference: float, reference_err: float = 0.0) -
 
 
 def label(error: float, noise: float) -> str:
-    """'failed' (no value), 'noise' (below the noise) or 'resolved'."""
+    """'failed' (no value), 'noise' (below `noise`, the bound under which
+    an error is not resolved: NOISE_BOUND times one run's noise) or
+    'resolved'."""
     if error is None or not np.isfinite(error):
         return "failed"
     if noise is not None and np.isfinite(noise) and error < noise:
@@ -87,7 +95,7 @@ def label(error: float, noise: float) -> str:
 
 def within(error: float, tolerance: float, noise: float = 0.0) -> bool:
     """An error within the tolerance, or not distinguishable from it (below
-    the noise)."""
+    `noise`, the bound under which an error is not resolved)."""
     if error is None or not np.isfinite(error):
         return False
     return error <= max(tolerance, noise if noise is not None and np.isfinite(noise) else 0.0)

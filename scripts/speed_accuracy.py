@@ -47,7 +47,7 @@ def fmt(x: float) -> str:
 def plot_engine(ax, scene: str, pts: list[dict], engine: str, noise: dict, facts: dict,
                 top: float) -> None:
     """One engine's points of a scene: error against cost per observable,
-    the Pareto fronts, the deck's setting (star), the noise (dotted), and
+    the Pareto fronts, the deck's setting (star), the noise bound (dotted), and
     the failed runs at the top, at the cost their step count would have had."""
     marker, ls = {"lammps": ("o", "-"), "liggghts": ("^", "--")}[engine]
     ok = [p for p in pts if p["ok"] and p["cost_s_per_tau"]]
@@ -68,7 +68,7 @@ def plot_engine(ax, scene: str, pts: list[dict], engine: str, noise: dict, facts
             ax.scatter([dflt[0]["cost_s_per_tau"]],
                        [max(dflt[0]["errors"][obs], ERROR_FLOOR)], marker="*",
                        s=160, color=c, edgecolor="k", zorder=5)
-        n = noise.get(f"{scene}/{obs}", {}).get("relative_noise")
+        n = rule.noise_bound(noise, f"{scene}/{obs}")
         if n and engine == "lammps":
             ax.axhline(n, color=c, ls=":", lw=1)
     rate = np.median([p["cost_s_per_tau"] / p["steps_per_tau"] for p in ok]) if ok else np.nan
@@ -86,7 +86,8 @@ def scene_title(scene: str, d: dict, tolerance: float) -> str:
     if not ch:
         return ""
     text = (f"cheapest within {100 * tolerance:g}%"
-            f"{'' if d.get('resolved') else ' (or noise)'}: overlap_tol "
+            f"{'' if d.get('resolved') else f' (or below {sweep.NOISE_BOUND:g} x noise)'}: "
+            f"overlap_tol "
             f"{ch['overlap_tol']:g}, dt/tc {ch['dt_over_tc']:.3g}:\n"
             f"{d.get('speedup_over_default', float('nan')):.3g}x cheaper than tol 0.01, tc/20 "
             f"({d.get('step_ratio_over_default', float('nan')):.3g}x fewer steps)")
@@ -216,7 +217,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         for scene, pts in facts["skipped"].items() if pts)
     fig.suptitle("Speed against accuracy of the soft (Hooke) disks: stars = the "
                  "scene deck's default, lines = Pareto "
-                 f"fronts, open = below the noise (dotted), dashed grey = "
+                 f"fronts, open = below {sweep.NOISE_BOUND:g} x the noise (dotted), dashed grey = "
                  f"{100 * rule.TOLERANCE:g}%, x = blew up (lost atoms)\n"
                  f"grid: overlap_tol {', '.join(map(fmt, grid['overlap_tol']))} (+ "
                  f"{fmt(grid['stiff_overlap_tol'])} at tc/{fmt(facts['reference'][1])} for "
@@ -234,7 +235,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                            "steps_per_tau = 1/dt. The collision's cost is that of its "
                            "every-step dump of 32 disks (it times the step count, not the "
                            "physics).",
-        "runs": len(points), "tolerance": rule.TOLERANCE, "grid": grid,
+        "runs": len(points), "tolerance": rule.TOLERANCE, "noise_bound": sweep.NOISE_BOUND,
+        "grid": grid,
         "skipped": facts["skipped"], "scenes": facts["scenes"],
         "fit": {"max_dt_over_tc": rule.FIT_MAX_DT_OVER_TC, "max_overlap_tol": rule.FIT_MAX_TOL},
         "engines": figio.engines([{"engine": p["engine"],

@@ -229,7 +229,7 @@ def reference_noise(pts: list[dict], facts: dict) -> tuple[list, float, float, f
     values = np.array([p["dissipated"] for p in refs], dtype=float)
     mean = float(np.mean(values))
     sigma = float(np.std(values, ddof=1) / mean) if len(refs) > 1 else float("nan")
-    return refs, mean, sigma, 2.0 * sigma * math.sqrt(1.0 + 1.0 / len(refs))
+    return refs, mean, sigma, sweep.NOISE_BOUND * sigma * math.sqrt(1.0 + 1.0 / len(refs))
 
 
 def classify_all(pts: list[dict], restitution: dict, ref_mean: float, noise: float,

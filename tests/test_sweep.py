@@ -3,9 +3,11 @@
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from analysis import speed_accuracy as rule
+from analysis import sweep
 from workflow import schema
 
 FACTS = {"max_dt_over_tc": 0.1, "reference": (0.01, 20),
@@ -52,6 +54,35 @@ def test_an_error_below_the_noise_counts_as_within():
     noise = {"hopper/v_exit": {"relative_noise": 0.05}, "hopper/rate": {"relative_noise": 0.05}}
     d = rule.choose_defaults(pts, noise, 0.01, FACTS)["hopper"]
     assert d["cheapest_within_tolerance"]["overlap_tol"] == 0.1
+
+
+@pytest.mark.parametrize("err, accepted", [(0.15, True), (0.25, False)])
+def test_an_error_is_noise_below_twice_its_noise(err, accepted):
+    """Noise 10% (far above the 1% tolerance): an error of 1.5 sigma is not
+    resolved and is accepted; 2.5 sigma is resolved and refused."""
+    pts = [hopper(0.01, 20, 30.0, 0.002), hopper(0.1, 10, 2.5, err)]
+    noise = {"hopper/v_exit": {"relative_noise": 0.1}, "hopper/rate": {"relative_noise": 0.1}}
+    d = rule.choose_defaults(pts, noise, 0.01, FACTS)["hopper"]
+    assert (d["cheapest_within_tolerance"]["overlap_tol"] == 0.1) is accepted
+
+
+def test_an_exact_setting_is_accepted_in_most_draws_and_a_biased_one_refused():
+    """The rule's two statistical errors, on simulated draws of two
+    headline observables with noise sigma far above the tolerance: a setting
+    with no error (each draw N(0, sigma)) is accepted in at least 85% of
+    draws (0.95^2 = 90% expected; at one sigma 0.68^2 = 46%), and one biased
+    by 3 sigma in one observable refused in at least 75% (84% expected)."""
+    rng = np.random.default_rng(2026)
+    sigma, draws = 0.1, 4000
+    bound = rule.noise_bound({"x": {"relative_noise": sigma}}, "x")
+
+    def accepted(errors):
+        return np.mean([all(sweep.within(abs(e), 0.01, bound) for e in pair)
+                        for pair in errors])
+    exact = rng.normal(0.0, sigma, (draws, 2))
+    biased = exact + np.array([3 * sigma, 0.0])
+    assert accepted(exact) >= 0.85
+    assert accepted(biased) <= 0.25
 
 
 def test_the_bed_is_no_softer_than_the_hopper_that_reads_it():
