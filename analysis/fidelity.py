@@ -8,7 +8,9 @@ frictionless discharge its steady exit velocity, v / sqrt(g a) and steady
 fraction, and for the 10 D hole the density and alpha above the hole when a
 third is out; a frictional drain fig 3's flowing/resting boundary; a
 vibrated bed its expansion, collision rate (contacts that begin, per disk
-per unit time) and the temperature after the paper's count of collisions.
+per unit time) and the temperature after the paper's count of collisions,
+dated by that rate; an event-driven (edmd) bed also when its own count of
+collisions from t = 0 reaches the paper's, and its temperature then.
 Values are dimensionless or in the paper's units (L, tau, kT).
 """
 from __future__ import annotations
@@ -77,9 +79,19 @@ def vibrate_numbers(d: Path) -> dict:
     rate = vibration.window_collision_rate(d)
     t_count, T_at = vibration.at_collision_count(s["t"], s["temperature"], float(scene["omega"]),
                                                  count, traj.n_atoms, rate)
-    return {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
-            f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
-            f"t_count_{key}": (t_count, None)}
+    out = {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
+           f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
+           f"t_count_{key}": (t_count, None)}
+    if (Path(d) / "events.txt").is_file():
+        # the hard disks count their collisions themselves: when the paper's
+        # count is reached from t = 0, every collision and the inelastic
+        # ones, and the bed's temperature at the latter (nan past the run)
+        hard = vibration.hard_collision_counts(d, count)
+        for kind, t_at in hard.items():
+            out[f"{kind}_{key}"] = (t_at, None)
+        out[f"T_at_inelastic_count_{key}"] = (vibration.over_a_period(
+            s["t"], s["temperature"], hard["t_count_inelastic"], float(scene["omega"])), None)
+    return out
 
 
 def run_numbers(d: Path) -> tuple[float, dict]:

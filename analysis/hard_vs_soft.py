@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import clogging, fidelity, hopper, results, stability, trajectory
+from . import clogging, fidelity, hopper, paper, results, stability, trajectory
 
 Z95 = 1.96
 
@@ -50,6 +50,35 @@ def compare(soft: dict[str, list[float]], hard: dict[str, list[float]]) -> dict:
         out[key] = {"soft": results.mean_interval(soft[key]),
                     "hard": results.mean_interval(hard[key]),
                     "soft_minus_hard": results.unpaired_difference(hard[key], soft[key])}
+    return out
+
+
+def hard_collision_counts(hard: dict[str, list[float]]) -> dict:
+    """Per vibrated regime of the hard disks' numbers (numbers_over_seeds
+    of edmd runs): when the paper's count of collisions is reached, dated
+    three ways, each a results.mean_interval over the runs [T]: by the late
+    window's rate (`t_rate_dated`, as the soft beds are), by the run's own
+    count from t = 0 of every collision (`t_all`) and of those the TC model
+    left inelastic (`t_inelastic`); the bed's kT at the rate-dated and at
+    the inelastic count; beside them the paper's final kT and the time its
+    count takes at its own collision rate, N 1/tau / 2 collisions per T
+    (`t_paper_rate`: its run's length, if its 1/tau is the run's mean)."""
+    out = {}
+    regimes = [(omega, A) for omega, ref in paper.VIBRATED.items() for A in ref["A_over_D"]]
+    for omega, A in regimes:
+        key = fidelity.regime_key({"omega": omega, "A_D": A})
+        if f"t_count_inelastic_{key}" not in hard:
+            continue
+        count = paper.VIBRATED_COLLISIONS[key]
+        rate = paper.NUMBERS[f"rate_{key}"].value
+        out[key] = {"omega": omega, "A_over_D": A, "count": count,
+                    "t_rate_dated": results.mean_interval(hard[f"t_count_{key}"]),
+                    "t_all": results.mean_interval(hard[f"t_count_all_{key}"]),
+                    "t_inelastic": results.mean_interval(hard[f"t_count_inelastic_{key}"]),
+                    "T_rate_dated": results.mean_interval(hard[f"T_{count}_{key}"]),
+                    "T_inelastic": results.mean_interval(hard[f"T_at_inelastic_count_{key}"]),
+                    "T_paper": paper.NUMBERS[f"T_{count}_{key}"].value,
+                    "t_paper_rate": count / (0.5 * paper.N_DISKS * rate)}
     return out
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from . import surface
 from .settling import read_columns
 from .structure import close_packing_density
+from .trajectory import DataError
 
 RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts", "n_below")
 
@@ -83,6 +84,43 @@ def at_collision_count(t: np.ndarray, temperature: np.ndarray, omega: float, cou
         return float("nan"), float("nan")
     t_count = count / (0.5 * n_disks * rate)
     return t_count, over_a_period(t, temperature, t_count, omega)
+
+
+def count_reached(t: np.ndarray, cumulative: np.ndarray, count: float) -> float:
+    """The time [T] a run's cumulative count (recorded at times t, from 0 at
+    t = 0) first reaches `count`, interpolated linearly within the frame
+    where it does; nan when the run ends before it."""
+    t = np.asarray(t, dtype=float)
+    c = np.asarray(cumulative, dtype=float)
+    if not c.size or c[-1] < count:
+        return float("nan")
+    k = int(np.argmax(c >= count))
+    if k == 0:
+        return float(t[0])
+    return float(t[k - 1] + (count - c[k - 1]) / (c[k] - c[k - 1]) * (t[k] - t[k - 1]))
+
+
+def hard_collision_counts(rundir: str | Path, count: float) -> dict:
+    """When an event-driven (edmd) run's own count of disk-disk collisions,
+    summed from t = 0 (events.txt, its columns named by its header line),
+    reaches the paper's `count` [T]: every collision (`t_count_all`), and
+    those the TC model left inelastic (`t_count_inelastic`: a collision
+    within t_c of a disk's last one is made elastic, the rattling of a
+    dense bed that would otherwise collapse); nan when the run ends first."""
+    path = Path(rundir) / "events.txt"
+    if not path.is_file():
+        raise DataError(f"{path}: missing file (not an edmd run?)")
+    with open(path) as f:
+        names = f.readline().lstrip("#").split()
+    data = read_columns(path, len(names))
+    col = {name: data[:, i] for i, name in enumerate(names)}
+    try:
+        t, every, elastic = (col[n] for n in ("t", "collisions_disk_disk",
+                                              "tc_elastic_disk_disk"))
+    except KeyError as err:
+        raise DataError(f"{path}: no column {err} in its header line") from None
+    return {"t_count_all": count_reached(t, every, count),
+            "t_count_inelastic": count_reached(t, every - elastic, count)}
 
 
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:

@@ -220,6 +220,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                        "95% Welch intervals over the lattice seeds",
         "D": facts["D"], "scenes": comparisons, "numbers": scenes,
         "not_compared": list(hard_vs_soft.INPUT_DRAWS),
+        "hard_collision_counts": hard_vs_soft.hard_collision_counts(scenes.get(hard, {})),
         "arches": {"jams": jams, "soft_minus_hard": jam_diff, "interval": "95% Wilson; "
                    "differences: Newcombe's hybrid score interval"},
         "tc": {"series": tc, "t_c_default": facts["t_c_default"], "collapse_at_t_c_0": collapse,

@@ -35,6 +35,24 @@ def test_compare_leaves_out_the_drawn_inputs_and_unshared_numbers():
     assert out["ordered_layers"]["soft_minus_hard"]["difference"] == 0.0
 
 
+def test_hard_counts_date_the_papers_count_three_ways():
+    """Only the regimes with the hard disks' own counts are listed; each
+    dating is the mean over the runs, and the paper's count at its own
+    rate, 30 000 / (900 x 332 / 2) = 0.2008 T, stands beside them."""
+    key = "3000_0.2"
+    hard = {f"t_count_{key}": [0.12, 0.14], f"t_count_all_{key}": [0.003, 0.005],
+            f"t_count_inelastic_{key}": [0.05, 0.07], f"T_30000_{key}": [12.0, 14.0],
+            f"T_at_inelastic_count_{key}": [10.0, 12.0], "t_count_22": [0.5, 0.6]}
+    out = hard_vs_soft.hard_collision_counts(hard)
+    assert list(out) == [key]
+    row = out[key]
+    assert row["t_inelastic"]["mean"] == pytest.approx(0.06)
+    assert row["t_all"]["mean"] == pytest.approx(0.004)
+    assert row["T_inelastic"]["mean"] == pytest.approx(11.0)
+    assert row["t_paper_rate"] == pytest.approx(30000 / (450 * 332))
+    assert row["T_paper"] == pytest.approx(4.4795)
+
+
 def test_jam_difference_uses_newcombe_intervals():
     """0 of 10 against 10 of 10 is resolved; 0 of 10 against 1 of 10 is not
     (Newcombe's 95% interval holds 0)."""

@@ -330,6 +330,29 @@ def test_the_papers_count_of_collisions_is_reached_at_n_rate_over_two():
     assert all(np.isnan(vibration.at_collision_count(t, t, omega, 30000, 900, 0.0)))
 
 
+def test_a_hard_bed_dates_the_papers_count_by_its_own_collisions(tmp_path):
+    """An edmd events.txt (cumulative counts per frame): 30 000 collisions
+    are passed within the frame from 0.01 to 0.02 (20 000 -> 40 000: at
+    0.015); with the TC model's elastic ones taken out (15 000 of the first
+    20 000, none after) the inelastic count, 5 000 at 0.01 and rising by
+    20 000 a frame, reaches 30 000 at 0.02 + 0.25 * 0.01; 100 000 is never
+    reached (nan)."""
+    rows = [(0.0, 0, 0), (0.01, 20000, 15000), (0.02, 40000, 15000), (0.03, 60000, 15000)]
+    with open(tmp_path / "events.txt", "w") as f:
+        f.write("# t collisions_disk_disk collisions_disk_wall tc_elastic_disk_disk "
+                "tc_elastic_disk_wall collisions_floor events stale_events cell_crossings "
+                "floor_clamps\n")
+        for t, dd, el in rows:
+            f.write(f"{t} {dd} 7 {el} 3 5 {2 * dd} 11 13 0\n")
+    counts = vibration.hard_collision_counts(tmp_path, 30000)
+    assert counts["t_count_all"] == pytest.approx(0.015)
+    assert counts["t_count_inelastic"] == pytest.approx(0.0225)
+    assert all(np.isnan(v) for v in vibration.hard_collision_counts(tmp_path, 1e5).values())
+    (tmp_path / "events.txt").write_text("# t collisions_disk_disk\n0 0\n0.01 5\n")
+    with pytest.raises(trajectory.DataError, match="tc_elastic_disk_disk"):
+        vibration.hard_collision_counts(tmp_path, 1)
+
+
 @pytest.mark.parametrize("v_in, phase", [(8.0, 0.25), (2.0, 0.75)])
 def test_a_kick_is_whole_in_a_run_cut_without_setups(run_scene, v_in, phase):
     """The stationary floor's kick is a force of one step, half of it
