@@ -86,7 +86,8 @@ def vibrate_numbers(d: Path) -> dict:
         # the hard disks count their collisions themselves: when the paper's
         # count is reached from t = 0, every collision and the inelastic
         # ones, and the bed's temperature at the latter (nan past the run)
-        hard = vibration.hard_collision_counts(d, count)
+        window = trajectory.read_printed(d, "VIBRATE COLLISIONS")["window"]
+        hard = vibration.hard_collision_counts(d, count, traj.n_atoms, window)
         for kind, t_at in hard.items():
             out[f"{kind}_{key}"] = (t_at, None)
         out[f"T_at_inelastic_count_{key}"] = (vibration.over_a_period(

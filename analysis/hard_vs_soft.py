@@ -56,10 +56,11 @@ def compare(soft: dict[str, list[float]], hard: dict[str, list[float]]) -> dict:
 def hard_collision_counts(hard: dict[str, list[float]]) -> dict:
     """Per vibrated regime of the hard disks' numbers (numbers_over_seeds
     of edmd runs): when the paper's count of collisions is reached, dated
-    three ways, each a results.mean_interval over the runs [T]: by the late
+    four ways, each a results.mean_interval over the runs [T]: by the late
     window's rate (`t_rate_dated`, as the soft beds are), by the run's own
     count from t = 0 of every collision (`t_all`) and of those the TC model
-    left inelastic (`t_inelastic`); the bed's kT at the rate-dated and at
+    left inelastic (`t_inelastic`), and by the late window's rate of those
+    inelastic ones (`t_inelastic_late_rate`); the bed's kT at the rate-dated and at
     the inelastic count; beside them the paper's final kT and the time its
     count takes at its own collision rate, N 1/tau / 2 collisions per T
     (`t_paper_rate`: its run's length, if its 1/tau is the run's mean)."""
@@ -75,6 +76,8 @@ def hard_collision_counts(hard: dict[str, list[float]]) -> dict:
                     "t_rate_dated": results.mean_interval(hard[f"t_count_{key}"]),
                     "t_all": results.mean_interval(hard[f"t_count_all_{key}"]),
                     "t_inelastic": results.mean_interval(hard[f"t_count_inelastic_{key}"]),
+                    "t_inelastic_late_rate": results.mean_interval(
+                        hard[f"t_count_inelastic_late_rate_{key}"]),
                     "T_rate_dated": results.mean_interval(hard[f"T_{count}_{key}"]),
                     "T_inelastic": results.mean_interval(hard[f"T_at_inelastic_count_{key}"]),
                     "T_paper": paper.NUMBERS[f"T_{count}_{key}"].value,

@@ -87,26 +87,32 @@ def at_collision_count(t: np.ndarray, temperature: np.ndarray, omega: float, cou
 
 
 def count_reached(t: np.ndarray, cumulative: np.ndarray, count: float) -> float:
-    """The time [T] a run's cumulative count (recorded at times t, from 0 at
-    t = 0) first reaches `count`, interpolated linearly within the frame
-    where it does; nan when the run ends before it."""
+    """The time [T] a run's cumulative count (recorded at times t) first
+    reaches `count`, interpolated linearly within the frame where it does
+    (the first frame's own time where that frame already holds it); nan
+    when no frame reaches it."""
     t = np.asarray(t, dtype=float)
     c = np.asarray(cumulative, dtype=float)
-    if not c.size or c[-1] < count:
+    hit = np.flatnonzero(c >= count)
+    if not hit.size:
         return float("nan")
-    k = int(np.argmax(c >= count))
+    k = int(hit[0])
     if k == 0:
         return float(t[0])
     return float(t[k - 1] + (count - c[k - 1]) / (c[k] - c[k - 1]) * (t[k] - t[k - 1]))
 
 
-def hard_collision_counts(rundir: str | Path, count: float) -> dict:
+def hard_collision_counts(rundir: str | Path, count: float, n_disks: int,
+                          window: float) -> dict:
     """When an event-driven (edmd) run's own count of disk-disk collisions,
     summed from t = 0 (events.txt, its columns named by its header line),
     reaches the paper's `count` [T]: every collision (`t_count_all`), and
     those the TC model left inelastic (`t_count_inelastic`: a collision
     within t_c of a disk's last one is made elastic, the rattling of a
-    dense bed that would otherwise collapse); nan when the run ends first."""
+    dense bed that would otherwise collapse), nan when the run ends first;
+    and the count dated, as the soft beds' is, by a late rate, here that of
+    the inelastic collisions alone over the run's last `window` [T] among
+    n_disks (`t_count_inelastic_late_rate`: count / (N rate / 2))."""
     path = Path(rundir) / "events.txt"
     if not path.is_file():
         raise DataError(f"{path}: missing file (not an edmd run?)")
@@ -119,8 +125,13 @@ def hard_collision_counts(rundir: str | Path, count: float) -> dict:
                                               "tc_elastic_disk_disk"))
     except KeyError as err:
         raise DataError(f"{path}: no column {err} in its header line") from None
+    inelastic = every - elastic
+    late = float(np.interp(t[-1] - window, t, inelastic))
+    rate = 2.0 * (inelastic[-1] - late) / (n_disks * window) if window > 0 else float("nan")
     return {"t_count_all": count_reached(t, every, count),
-            "t_count_inelastic": count_reached(t, every - elastic, count)}
+            "t_count_inelastic": count_reached(t, inelastic, count),
+            "t_count_inelastic_late_rate": count / (0.5 * n_disks * rate) if rate > 0
+            else float("nan")}
 
 
 def height_bins(height: float, D: float, bin_D: float = 2.0) -> np.ndarray:

@@ -36,12 +36,13 @@ def test_compare_leaves_out_the_drawn_inputs_and_unshared_numbers():
 
 
 def test_hard_counts_date_the_papers_count_three_ways():
-    """Only the regimes with the hard disks' own counts are listed; each
-    dating is the mean over the runs, and the paper's count at its own
+    """Only the regimes with the hard disks' own counts are listed; each of
+    the four datings is the mean over the runs, and the paper's count at its own
     rate, 30 000 / (900 x 332 / 2) = 0.2008 T, stands beside them."""
     key = "3000_0.2"
     hard = {f"t_count_{key}": [0.12, 0.14], f"t_count_all_{key}": [0.003, 0.005],
             f"t_count_inelastic_{key}": [0.05, 0.07], f"T_30000_{key}": [12.0, 14.0],
+            f"t_count_inelastic_late_rate_{key}": [0.2, 0.3],
             f"T_at_inelastic_count_{key}": [10.0, 12.0], "t_count_22": [0.5, 0.6]}
     out = hard_vs_soft.hard_collision_counts(hard)
     assert list(out) == [key]
@@ -49,6 +50,9 @@ def test_hard_counts_date_the_papers_count_three_ways():
     assert row["t_inelastic"]["mean"] == pytest.approx(0.06)
     assert row["t_all"]["mean"] == pytest.approx(0.004)
     assert row["T_inelastic"]["mean"] == pytest.approx(11.0)
+    assert row["t_rate_dated"]["mean"] == pytest.approx(0.13)
+    assert row["T_rate_dated"]["mean"] == pytest.approx(13.0)
+    assert row["t_inelastic_late_rate"]["mean"] == pytest.approx(0.25)
     assert row["t_paper_rate"] == pytest.approx(30000 / (450 * 332))
     assert row["T_paper"] == pytest.approx(4.4795)
 

@@ -331,26 +331,40 @@ def test_the_papers_count_of_collisions_is_reached_at_n_rate_over_two():
 
 
 def test_a_hard_bed_dates_the_papers_count_by_its_own_collisions(tmp_path):
-    """An edmd events.txt (cumulative counts per frame): 30 000 collisions
-    are passed within the frame from 0.01 to 0.02 (20 000 -> 40 000: at
-    0.015); with the TC model's elastic ones taken out (15 000 of the first
-    20 000, none after) the inelastic count, 5 000 at 0.01 and rising by
-    20 000 a frame, reaches 30 000 at 0.02 + 0.25 * 0.01; 100 000 is never
-    reached (nan)."""
+    """An edmd events.txt (cumulative counts per frame, its columns found by
+    their header names, here in another order): 30 000 collisions are
+    passed within the frame from 0.01 to 0.02 (20 000 -> 40 000: at 0.015);
+    with the TC model's elastic ones taken out (15 000 of the first 20 000,
+    none after) the inelastic count, 5 000 at 0.01 and rising by 20 000 a
+    frame, reaches 30 000 at 0.02 + 0.25 * 0.01; over the last 0.02 the 900
+    disks make 40 000 inelastic collisions, a rate that dates 30 000 at
+    0.015; 100 000 is never reached (nan)."""
     rows = [(0.0, 0, 0), (0.01, 20000, 15000), (0.02, 40000, 15000), (0.03, 60000, 15000)]
     with open(tmp_path / "events.txt", "w") as f:
-        f.write("# t collisions_disk_disk collisions_disk_wall tc_elastic_disk_disk "
+        f.write("# tc_elastic_disk_disk t collisions_disk_wall collisions_disk_disk "
                 "tc_elastic_disk_wall collisions_floor events stale_events cell_crossings "
                 "floor_clamps\n")
         for t, dd, el in rows:
-            f.write(f"{t} {dd} 7 {el} 3 5 {2 * dd} 11 13 0\n")
-    counts = vibration.hard_collision_counts(tmp_path, 30000)
+            f.write(f"{el} {t} 7 {dd} 3 5 {2 * dd} 11 13 0\n")
+    counts = vibration.hard_collision_counts(tmp_path, 30000, 900, 0.02)
     assert counts["t_count_all"] == pytest.approx(0.015)
     assert counts["t_count_inelastic"] == pytest.approx(0.0225)
-    assert all(np.isnan(v) for v in vibration.hard_collision_counts(tmp_path, 1e5).values())
+    assert counts["t_count_inelastic_late_rate"] == pytest.approx(0.015)
+    late = vibration.hard_collision_counts(tmp_path, 1e5, 900, 0.02)
+    assert np.isnan(late["t_count_all"]) and np.isnan(late["t_count_inelastic"])
     (tmp_path / "events.txt").write_text("# t collisions_disk_disk\n0 0\n0.01 5\n")
     with pytest.raises(trajectory.DataError, match="tc_elastic_disk_disk"):
-        vibration.hard_collision_counts(tmp_path, 1)
+        vibration.hard_collision_counts(tmp_path, 1, 900, 0.02)
+
+
+def test_a_count_is_reached_in_the_frame_that_first_holds_it():
+    """Interpolated inside the frame; a first frame already past the count
+    gives its own time; a series that never reaches it (a nan at its end, or
+    falling back) gives nan."""
+    assert vibration.count_reached([0.0, 1.0, 2.0], [0, 10, 30], 20) == pytest.approx(1.5)
+    assert vibration.count_reached([0.5, 1.0], [40, 50], 20) == 0.5
+    assert np.isnan(vibration.count_reached([0.0, 1.0, 2.0], [0, 10, np.nan], 50))
+    assert np.isnan(vibration.count_reached([0.0, 1.0], [0, 10], 50))
 
 
 @pytest.mark.parametrize("v_in, phase", [(8.0, 0.25), (2.0, 0.75)])
