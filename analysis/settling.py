@@ -35,6 +35,22 @@ def read_columns(path: str | Path, n_columns: int) -> np.ndarray:
     return data
 
 
+def read_named_columns(path: str | Path, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The columns `names` of a whitespace table whose first line, a
+    '# name name ...' header, names its columns; a clear error when the
+    file is missing, truncated, or has no column of one of the names."""
+    path = Path(path)
+    if not path.is_file():
+        raise DataError(f"{path}: missing file")
+    with open(path) as f:
+        header = f.readline().lstrip("#").split()
+    missing = [n for n in names if n not in header]
+    if missing:
+        raise DataError(f"{path}: no column {', '.join(missing)} in its header line")
+    data = read_columns(path, len(header))
+    return {n: data[:, header.index(n)] for n in names}
+
+
 def settle_time(t: np.ndarray, ke: np.ndarray, threshold: float,
                 t_min: float = 0.0) -> float:
     """First time after t_min at which the kinetic energy per disk is below

@@ -121,9 +121,11 @@ def collapse_point(d: Path, values: dict) -> dict:
     failed, t_end = ended["failed"], ended["t"]
     outcome = "collapse" if ended["collapsed"] else "budget" if "event limit" in failed else \
         "failed" if failed else "finished"
-    events = settling.read_columns(d / "events.txt", 10) if (d / "events.txt").exists() else None
+    events = (settling.read_named_columns(d / "events.txt", ("collisions_disk_disk",))
+              if (d / "events.txt").exists() else None)
     n = int(trajectory.read_printed(d, "GAS PARAMETERS")["N"])
-    per_disk = float(2 * events[-1, 1] / n) if events is not None and len(events) else float("nan")
+    collisions = events["collisions_disk_disk"] if events is not None else []
+    per_disk = float(2 * collisions[-1] / n) if len(collisions) else float("nan")
     return {"kind": "collapse", "e": float(values["e"]), "eta": float(values["eta"]),
             "t_c": float(values["t_c"]), "outcome": outcome, "t_collapse": t_end,
             "collisions_per_disk": per_disk, "message": ended["message"]}

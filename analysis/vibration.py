@@ -13,9 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from . import surface
-from .settling import read_columns
+from .settling import read_columns, read_named_columns
 from .structure import close_packing_density
-from .trajectory import DataError
 
 RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts", "n_below")
 
@@ -113,18 +112,9 @@ def hard_collision_counts(rundir: str | Path, count: float, n_disks: int,
     and the count dated, as the soft beds' is, by a late rate, here that of
     the inelastic collisions alone over the run's last `window` [T] among
     n_disks (`t_count_inelastic_late_rate`: count / (N rate / 2))."""
-    path = Path(rundir) / "events.txt"
-    if not path.is_file():
-        raise DataError(f"{path}: missing file (not an edmd run?)")
-    with open(path) as f:
-        names = f.readline().lstrip("#").split()
-    data = read_columns(path, len(names))
-    col = {name: data[:, i] for i, name in enumerate(names)}
-    try:
-        t, every, elastic = (col[n] for n in ("t", "collisions_disk_disk",
-                                              "tc_elastic_disk_disk"))
-    except KeyError as err:
-        raise DataError(f"{path}: no column {err} in its header line") from None
+    col = read_named_columns(Path(rundir) / "events.txt",
+                             ("t", "collisions_disk_disk", "tc_elastic_disk_disk"))
+    t, every, elastic = col["t"], col["collisions_disk_disk"], col["tc_elastic_disk_disk"]
     inelastic = every - elastic
     late = float(np.interp(t[-1] - window, t, inelastic))
     rate = 2.0 * (inelastic[-1] - late) / (n_disks * window) if window > 0 else float("nan")

@@ -35,7 +35,7 @@ def test_compare_leaves_out_the_drawn_inputs_and_unshared_numbers():
     assert out["ordered_layers"]["soft_minus_hard"]["difference"] == 0.0
 
 
-def test_hard_counts_date_the_papers_count_three_ways():
+def test_hard_counts_date_the_papers_count_four_ways():
     """Only the regimes with the hard disks' own counts are listed; each of
     the four datings is the mean over the runs, and the paper's count at its own
     rate, 30 000 / (900 x 332 / 2) = 0.2008 T, stands beside them."""
