@@ -103,3 +103,36 @@ def test_the_repeats_of_timed_runs_take_turns(tmp_path):
     assert min(first) > max(second) and min(second) > max(third)
     assert scheduling.run_priority("vibrate", "default", path) \
         - scheduling.run_priority("vibrate", "repeat~2", path) == scheduling.REPEAT_STEP
+
+
+def test_a_later_tier_is_timed_alone_only_on_the_earlier_tiers_build(tmp_path):
+    """bench-tiers times a tier as a fresh clone builds it: its own runs
+    not yet made, the runs it shares with an earlier tier all made."""
+    from workflow import bench_tiers
+    paths = {t: bench_tiers.made_by(bench_tiers.tier_runs(t), tmp_path)
+             for t in ("figures", "studies", "beverloo", "fidelity")}
+    earlier = paths["figures"] | paths["studies"] | paths["beverloo"]
+    shared, own = paths["fidelity"] & earlier, paths["fidelity"] - earlier
+    assert shared and own
+    refusal = bench_tiers.root_refusal(tmp_path, ["fidelity"])
+    assert refusal and "reuses" in refusal and "has not finished" in refusal
+    # timed in the same call, the earlier tiers make what it reuses
+    assert bench_tiers.root_refusal(
+        tmp_path, ["figures", "studies", "beverloo", "fidelity"]) is None
+    # without the beverloo tier, one of its runs is missing
+    assert "beverloo tier" in bench_tiers.root_refusal(
+        tmp_path, ["figures", "studies", "fidelity"])
+    for p in sorted(shared):
+        p.mkdir(parents=True, exist_ok=True)
+        (p / "done.json").write_text("{}")
+    assert bench_tiers.root_refusal(tmp_path, ["fidelity"]) is None
+    # but not a root where one of its own runs has finished
+    mine = sorted(own)[0]
+    mine.mkdir(parents=True)
+    (mine / "done.json").write_text("{}")
+    refusal = bench_tiers.root_refusal(tmp_path, ["fidelity"])
+    assert refusal and "own runs" in refusal and str(mine) in refusal
+    # tiers out of order, repeated or unknown
+    assert "order" in bench_tiers.root_refusal(tmp_path, ["studies", "figures"])
+    assert "order" in bench_tiers.root_refusal(tmp_path, ["figures", "figures"])
+    assert "unknown tier" in bench_tiers.root_refusal(tmp_path, ["paper"])

@@ -9,7 +9,9 @@ Each tier is `python -m workflow.build TIER` on every core; a tier reuses
 what an earlier one made (the studies read the paper's settled bed), as
 they do on a fresh clone built in this order. Refuses a RUNS that already
 holds any of the tiers' own runs (the times would be those of a partial
-build). Writes
+build), or lacks a run a tier reuses from an earlier tier not timed in the
+same call (root_refusal): a later tier can be timed alone on a root that
+holds the earlier ones. Writes
 FIGURES/bench_tiers.json: per tier its wall seconds, the runs it made and
 their engine CPU seconds, its work (`atom_steps`: steps times atoms of every
 engine loop, the engines' own "Loop time" lines) and the loops' core
@@ -17,9 +19,7 @@ seconds (`loop_core_seconds`: loop seconds times ranks), the scheduling
 efficiency (loop core seconds over wall seconds times cores: the share of
 the machine the engines' loops kept busy), where the time went
 (`profile`), and the machine's cores; the README's tier times are read from it. A tier timed
-again replaces its own row; the other tiers' rows are kept (timed alone, a
-later tier would also make the runs an earlier one makes, so time tiers
-in the order above).
+again replaces its own row; the other tiers' rows are kept.
 """
 from __future__ import annotations
 
@@ -108,6 +108,51 @@ def tier_runs(tier: str) -> list:
             for run in figures.runs(fig, {})]
 
 
+def made_by(runs: list, root: Path) -> set[Path]:
+    """The directories in ROOT of RUNS and of the runs they start from."""
+    out = set()
+    for run in runs:
+        while run is not None and run.path(root) not in out:
+            out.add(run.path(root))
+            run = run.upstream()
+    return out
+
+
+def root_refusal(root: Path, tiers: list[str]) -> str | None:
+    """Why ROOT cannot time TIERS as a fresh clone builds them, or None.
+
+    A tier's own runs are those that no tier before it (in TIER_TARGETS'
+    order) reads or starts from; none may have finished in ROOT (the times would be those of a
+    partial build). The runs it shares with an earlier tier are reused, as
+    on a fresh clone: each must have finished in ROOT or belong to a tier
+    timed before it in this call, so that a later tier is timed alone on
+    the complete build of the earlier ones (e.g. `beverloo fidelity` on a
+    root that holds the paper and studies tiers)."""
+    order = [t for t in build.TIER_TARGETS if t != "all"]
+    unknown = [t for t in tiers if t not in order]
+    if unknown:
+        return f"unknown tier {unknown[0]!r}: the tiers are {' '.join(order)}"
+    if [t for t in order if t in tiers] != list(tiers) or len(set(tiers)) != len(tiers):
+        return f"give the tiers once each, in the order {' '.join(order)} (given: {' '.join(tiers)})"
+    paths = {t: made_by(tier_runs(t), root) for t in order[:order.index(tiers[-1]) + 1]}
+    done = lambda p: (p / "done.json").exists()  # noqa: E731
+    for tier in tiers:
+        earlier = set().union(*(paths[t] for t in order[:order.index(tier)]))
+        timed = set().union(*(paths[t] for t in tiers[:tiers.index(tier)]))
+        made = sorted(p for p in paths[tier] - earlier if done(p))
+        if made:
+            return (f"{root} already holds {len(made)} of the {tier} tier's own runs (e.g. "
+                    f"{made[0]}): the times would be those of a partial build; give a RUNS "
+                    "without them")
+        missing = sorted(p for p in paths[tier] & earlier if p not in timed and not done(p))
+        if missing:
+            first = next(t for t in order if missing[0] in paths[t])
+            return (f"the {tier} tier reuses {len(missing)} runs of the {first} tier that "
+                    f"{root} has not finished (e.g. {missing[0]}): time that tier first, "
+                    "in the same call")
+    return None
+
+
 def save(stem: Path, rows: list[dict]) -> None:
     """Write the tiers timed so far into STEM.json atomically, keeping the
     rows of tiers not timed in this run, and a completed tier's row where
@@ -144,11 +189,9 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 2
     stem, root, tiers = Path(argv[0]), Path(argv[1]), argv[2:]
-    made = [r for tier in tiers for r in tier_runs(tier) if (r.path(root) / "done.json").exists()]
-    if made:
-        print(f"bench_tiers: {root} already holds {len(made)} of the runs of "
-              f"{' '.join(tiers)} (e.g. {made[0].path(root)}): the times would be those of "
-              "a partial build; give a RUNS without them", file=sys.stderr)
+    refused = root_refusal(root, tiers)
+    if refused:
+        print(f"bench_tiers: {refused}", file=sys.stderr)
         return 2
     rows = []
     for tier in tiers:
