@@ -267,6 +267,27 @@ def noise_bound(noise: dict, key: str) -> float:
     return sweep.NOISE_BOUND * noise.get(key, {}).get("relative_noise", 0.0)
 
 
+def exact_pass(noise: dict) -> dict:
+    """How often one run of an exact setting passes the rule's noise bound
+    on one headline observable: for a noise known exactly, at the bound and
+    at one noise; and (`measured_noise`, on `dof` degrees of freedom) for a
+    noise that is the scatter of the fewest finite members any observable's
+    noise has. That last is about a lower bound: the rule's noise is the
+    larger of the members' scatter and the fit's, with the stiff limit's
+    error added, and a swept point that is itself a fit point lies closer
+    to the fit than a fresh run. With two independent observables an exact
+    setting passes with about the square."""
+    counts = [int(np.isfinite(np.asarray(n.get("members", []), dtype=float)).sum())
+              for n in noise.values()]
+    fewest = min((c for c in counts if c > 1), default=None)
+    out = {"known_noise": sweep.exact_pass_probability(sweep.NOISE_BOUND),
+           "known_noise_at_one_noise": sweep.exact_pass_probability(1.0),
+           "members": fewest, "dof": fewest - 1 if fewest else None}
+    if fewest:
+        out["measured_noise"] = sweep.exact_pass_probability(sweep.NOISE_BOUND, fewest - 1)
+    return out
+
+
 def gap_from_hard(fit: dict, hard: dict) -> dict:
     """The stiff limit's gap from the hard-disk mean, relative to it, with
     its error (the difference's two standard errors in quadrature, over

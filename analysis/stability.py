@@ -12,11 +12,12 @@ Classes: analysis.sweep.classify. Units: reduced (L = m = kT = 1).
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
-from . import collision, contact, cost, settling, trajectory
+from . import collision, contact, cost, settling, sweep, trajectory
 
 
 def records(d: Path, g: float):
@@ -155,3 +156,23 @@ def measure(rundir: Path, facts: dict) -> dict:
     point["scene"] = trajectory.read_printed(d, "SETTLE PARAMETERS")
     point["run_record"] = trajectory.read_json(d / "done.json")
     return point
+
+
+def reference_noise(points: list[dict], reference: tuple[float, float]
+                    ) -> tuple[list, float, float, float]:
+    """(the reference setting's points, their mean dissipated energy, its
+    relative sigma over them, the bound below which a point's relative
+    error is noise). points: measure()'s dicts; reference: (kn_scale,
+    steps_per_contact). One run against the mean of n scatters by
+    sigma sqrt(1 + 1/n); an error within sweep.NOISE_BOUND times that is
+    noise."""
+    ref_scale, ref_spc = reference
+    refs = [p for p in points if math.isclose(p["kn_scale"], ref_scale)
+            and p["steps_per_contact"] == ref_spc]
+    if not refs:
+        raise ValueError(f"no point at the reference kn_scale {ref_scale:g}, "
+                         f"steps_per_contact {ref_spc:g}")
+    values = np.array([p["dissipated"] for p in refs], dtype=float)
+    mean = float(np.mean(values))
+    sigma = float(np.std(values, ddof=1) / mean) if len(refs) > 1 else float("nan")
+    return refs, mean, sigma, sweep.NOISE_BOUND * sigma * math.sqrt(1.0 + 1.0 / len(refs))

@@ -135,15 +135,21 @@ def granular_temperature(y: np.ndarray, vel: np.ndarray, edges: np.ndarray,
                          m: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Per slab of heights y (above the floor, [L]) between edges: the
     number of disks and kT = (m/2) <|v - u|^2>, u the slab's mean velocity
-    [L/T], so that the bed's motion with the floor is not counted as heat.
-    Slabs with fewer than two disks get nan."""
+    (vel: (n, components) [L/T]), so that the bed's motion with the floor
+    is not counted as heat. Disks outside the edges are left out; slabs
+    with fewer than two disks get nan."""
     slab = np.digitize(y, edges) - 1
     n_slabs = len(edges) - 1
-    count = np.bincount(slab[(slab >= 0) & (slab < n_slabs)], minlength=n_slabs)
-    temp = np.full(n_slabs, np.nan)
-    for k in np.flatnonzero(count >= 2):
-        v = vel[slab == k]
-        temp[k] = 0.5 * m * np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=1))
+    inside = (slab >= 0) & (slab < n_slabs)
+    slab, vel = slab[inside], np.asarray(vel, dtype=float).reshape(len(y), -1)[inside]
+    count = np.bincount(slab, minlength=n_slabs)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        # two passes (the slab means, then the spread about them), as a
+        # variance is best summed: no cancellation of a fast slab's mean
+        mean = np.stack([np.bincount(slab, vel[:, k], n_slabs) for k in range(vel.shape[1])],
+                        axis=1) / count[:, None]
+        spread = np.bincount(slab, np.sum((vel - mean[slab]) ** 2, axis=1), n_slabs)
+        temp = np.where(count >= 2, 0.5 * m * spread / count, np.nan)
     return count, temp
 
 

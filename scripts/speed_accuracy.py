@@ -236,7 +236,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                            "every-step dump of 32 disks (it times the step count, not the "
                            "physics).",
         "runs": len(points), "tolerance": rule.TOLERANCE, "noise_bound": sweep.NOISE_BOUND,
-        "grid": grid,
+        "exact_pass": rule.exact_pass(noise), "grid": grid,
         "skipped": facts["skipped"], "scenes": facts["scenes"],
         "fit": {"max_dt_over_tc": rule.FIT_MAX_DT_OVER_TC, "max_overlap_tol": rule.FIT_MAX_TOL},
         "engines": figio.engines([{"engine": p["engine"],

@@ -17,7 +17,8 @@ Classes (analysis.sweep.classify):
                       more than the tolerance, single collisions that gain
                       energy (e > 1 at some phase), or the energy dissipated
                       between t_energy and t_max off the reference's by more
-                      than the tolerance and twice its noise;
+                      than the tolerance and NOISE_BOUND times its noise
+                      (analysis.sweep, analysis.stability.reference_noise);
   stable, accurate    none of these.
 The reference is the stiffest, finest setting, the mean over three lattice
 seeds; their scatter is the noise (a 0.3 tau bed is chaotic: runs that
@@ -33,7 +34,7 @@ import math
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import cost, sweep
+from analysis import cost, stability, sweep
 from scripts import figio
 
 COLOURS = {sweep.ACCURATE: "#2ca02c", sweep.INACCURATE: "#ff9f1c",
@@ -205,7 +206,7 @@ def plot(stem, points, guards, reference, noise, tolerance, meta, restitution, f
         p.pop("energy", None)
     figio.save(fig, stem, {**meta, "guards": guards, "reference": {
         "kn_scale": reference[0], "steps_per_contact": reference[1]},
-        "energy_noise": noise, "tolerance": tolerance, "points": points,
+        "energy_noise": noise, "noise_bound": sweep.NOISE_BOUND, "tolerance": tolerance, "points": points,
         "hard_disk_collapse": {**facts["collapse"], "points": collapse}})
 
 
@@ -217,19 +218,6 @@ def summaries(runs: dict, facts: dict) -> dict:
         s["rundir"] = d
         out[s["kind"]].append(s)
     return out
-
-
-def reference_noise(pts: list[dict], facts: dict) -> tuple[list, float, float, float]:
-    """(the reference's runs, their mean dissipated energy, its relative
-    sigma, the noise threshold): one run against the mean of n scatters by
-    sigma sqrt(1 + 1/n); an error within twice that is noise."""
-    ref_scale, ref_spc = facts["reference"]
-    refs = [p for p in pts if math.isclose(p["kn_scale"], ref_scale)
-            and p["steps_per_contact"] == ref_spc]
-    values = np.array([p["dissipated"] for p in refs], dtype=float)
-    mean = float(np.mean(values))
-    sigma = float(np.std(values, ddof=1) / mean) if len(refs) > 1 else float("nan")
-    return refs, mean, sigma, sweep.NOISE_BOUND * sigma * math.sqrt(1.0 + 1.0 / len(refs))
 
 
 def classify_all(pts: list[dict], restitution: dict, ref_mean: float, noise: float,
@@ -298,7 +286,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     s = summaries(runs, facts)
     pts = s["map"]
     restitution = {c["steps_per_contact"]: tuple(c["restitution"]) for c in s["collision"]}
-    refs, ref_mean, sigma, noise = reference_noise(pts, facts)
+    refs, ref_mean, sigma, noise = stability.reference_noise(pts, facts["reference"])
     default_pt = next(p for p in pts if p["kn_scale"] == 1.0)
     classify_all(pts, restitution, ref_mean, noise, default_pt["model"]["D"], facts)
     map_pts = [p for p in pts if p["seed"] == facts["seeds"][0]]

@@ -61,3 +61,4 @@ def test_coverage_factor_is_students_t_or_the_normal_quantile():
     assert results.coverage_factor(0.95, 10) == pytest.approx(2.228, abs=5e-4)
     assert results.coverage_factor(0.95) == pytest.approx(1.960, abs=5e-4)
     assert results.coverage_factor(0.90) == pytest.approx(1.645, abs=5e-4)
+

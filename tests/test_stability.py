@@ -14,7 +14,7 @@ as the map does; then with the guards on.
 import numpy as np
 import pytest
 
-from analysis import contact, settling, sweep, trajectory
+from analysis import contact, settling, stability, sweep, trajectory
 from conftest import ENGINES, make_run
 from workflow import decks, schema
 from workflow import run as runner
@@ -136,3 +136,17 @@ def test_soft_spring_switch_leaves_the_time_step_guard(run_scene, engine):
     with pytest.raises(schema.ParameterError, match="time step too large"):
         run_scene("collision", engine, kn=1.0e5, allow_soft_spring=1,
                  steps_per_contact=5)
+
+
+def test_the_stability_maps_noise_is_one_run_against_the_reference_mean():
+    """Three reference runs dissipating 1.0, 1.1 and 0.9 (sigma 0.1 of the
+    mean): one run scatters about their mean by sigma sqrt(1 + 1/3); the
+    bound is NOISE_BOUND times that. Other settings are not references."""
+    pts = [{"kn_scale": 1.0, "steps_per_contact": 20, "dissipated": d} for d in (1.0, 1.1, 0.9)]
+    pts.append({"kn_scale": 0.1, "steps_per_contact": 20, "dissipated": 5.0})
+    refs, mean, sigma, bound = stability.reference_noise(pts, (1.0, 20))
+    assert len(refs) == 3 and mean == pytest.approx(1.0)
+    assert sigma == pytest.approx(0.1)
+    assert bound == pytest.approx(sweep.NOISE_BOUND * 0.1 * np.sqrt(4 / 3))
+    with pytest.raises(ValueError, match="reference"):
+        stability.reference_noise(pts, (3.0, 20))

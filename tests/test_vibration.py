@@ -167,6 +167,25 @@ def test_temperature_ignores_the_bed_moving_as_a_whole():
     assert vibration.bed_temperature(y, noisy, edges, m=2.0) == pytest.approx(0.5, rel=0.03)
 
 
+def test_slab_temperatures_are_each_slabs_own_spread():
+    """Against a slab-by-slab loop: disks below the first edge or above
+    the last are left out, a slab with one disk or none has no
+    temperature (nan), the rest have (m/2) <|v - u|^2> of their own."""
+    rng = np.random.default_rng(7)
+    edges = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
+    y = np.concatenate([rng.uniform(0.0, 0.1, 50), [0.15], rng.uniform(0.3, 0.4, 30),
+                        [-0.05, 0.45]])
+    vel = rng.normal(0.0, 1.0, (len(y), 2)) + [0.0, 4.0]
+    count, temp = vibration.granular_temperature(y, vel, edges, m=3.0)
+    assert count.tolist() == [50, 1, 0, 30]
+    assert np.isnan(temp[1]) and np.isnan(temp[2])
+    for k, (lo, hi) in enumerate(zip(edges[:-1], edges[1:])):
+        v = vel[(y >= lo) & (y < hi)]
+        if len(v) >= 2:
+            assert temp[k] == pytest.approx(1.5 * np.mean(np.sum((v - v.mean(axis=0)) ** 2, axis=1)),
+                                            rel=1e-12)
+
+
 def test_density_profile_of_a_triangular_packing():
     """A triangular packing of 10 rows fills its slabs at close packing,
     n / n_c = 1 within 5%, and the slabs above it are empty."""

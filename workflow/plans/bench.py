@@ -13,7 +13,7 @@ rank each, and the settling run, the silo and the chute on two; the
 event-driven engine on 900 disks, dense and dilute, in events/s. Every
 setting, NP too, leaves the benchmark alone."""
 from workflow.figures import ALL_PINNED, Figure, Plan
-from workflow.plans import models
+from workflow.plans import fig7, models
 
 RANKS = (1, 2)
 # the exit loops and the settling and vibrated beds' parts of a run print
@@ -24,7 +24,7 @@ CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
 HOPPER = {"a": 10, "t_max": 0.3, "loop_timing": 1}
 SETTLE = {"loop_timing": 1}
-VIBRATE = {"A_D": 0.1, "omega": 3000, "t_run": 0.05, "kT_start": 1.4, "e": 0.97, "loop_timing": 1}
+VIBRATE = {**fig7.regime(3000, 0.1), "e": fig7.BOX["e"], "t_run": 0.05, "loop_timing": 1}
 EDMD_DENSE = {"engine": "edmd", "side": 30, "eta": 0.65, "t_run": 3, "frames_per_t": 1}
 EDMD_DILUTE = {"engine": "edmd", "side": 30, "eta": 0.05, "t_run": 30, "samples_per_t": 20,
                "frames_per_t": 1}

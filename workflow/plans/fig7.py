@@ -28,6 +28,20 @@ def regime_name(regime: dict) -> str:
     return f"{regime['omega']:g}/{regime['A_D']:g}"
 
 
+def regime(omega: float, A_D: float) -> dict:
+    """The regime of REGIMES at this omega and amplitude [D]."""
+    found = [r for r in REGIMES if r["omega"] == omega and r["A_D"] == A_D]
+    if len(found) != 1:
+        raise KeyError(f"fig 7 has no regime omega = {omega:g}, A = {A_D:g} D")
+    return found[0]
+
+
+def hole_of(regime: dict) -> dict:
+    """The hole the text mentions, for the regimes it mentions it in
+    (omega = 3000); none for the others."""
+    return {"a": HOLE} if regime["omega"] == 3000 else {}
+
+
 def plan(settings: dict) -> list[Plan]:
     seeds = settings["seeds"]
     out = []
@@ -37,9 +51,10 @@ def plan(settings: dict) -> list[Plan]:
                 out.append(Plan("vibrate", {**BOX, **regime, "floor": floor, "H": HEIGHT[floor],
                                             "bed.seed": seed},
                                 role=f"{floor}/{regime_name(regime)}/{seed}"))
-        if regime["omega"] == 3000:
+        if hole_of(regime):
             out += [Plan("vibrate", {**BOX, **regime, "floor": "stationary",
-                                     "H": HEIGHT["stationary"], "a": HOLE, "bed.seed": seed},
+                                     "H": HEIGHT["stationary"], **hole_of(regime),
+                                     "bed.seed": seed},
                          role=f"holed/{regime_name(regime)}/{seed}") for seed in seeds]
     return out
 

@@ -6,14 +6,15 @@ models.py): the settled bed, fig 6's discharges (HOLES), fig 3's drain
 (Coulomb friction, as fig 3 drains), fig 7's regimes on the paper's
 stationary floor in its unit box (omega = 3000 over the 5 D hole the text
 mentions)."""
+from analysis.fidelity import regime_key
 from workflow.figures import Figure, Plan
-from workflow.plans import fig3, models
+from workflow.plans import fig3, fig7, models
 
 HOLES = (7, 10, 12)
-VIBRATED = {"e": 0.97, "H": 1, "floor": "stationary", "contacts_window": 0.02}
-REGIMES = {"3000_0.1": {"A_D": 0.1, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
-           "3000_0.2": {"A_D": 0.2, "omega": 3000, "t_run": 0.5, "kT_start": 1.4, "a": 5},
-           "22": {"A_D": 11.5, "omega": 22, "t_run": 2, "kT_start": 3.1}}
+# fig 7's regimes and box, on its stationary floor (with its hole where it has one)
+VIBRATED = {**fig7.BOX, "H": fig7.HEIGHT["stationary"], "floor": "stationary"}
+REGIMES = {regime_key(r): {**r, **fig7.hole_of(r)} for r in fig7.REGIMES}
+assert len(REGIMES) == len(fig7.REGIMES), "two of fig 7's regimes share a key"
 
 
 def model_plans(name: str, D: float, seeds) -> list[Plan]:

@@ -22,6 +22,7 @@ over the cores and redoes it when the analysis changes.
 """
 from workflow import decks, schema
 from workflow.figures import Figure, Plan
+from workflow.plans import fig7
 
 TOLS = (0.01, 0.0316, 0.1, 0.316)
 STIFF_TOL = 0.00562
@@ -40,8 +41,8 @@ VIBRATE_GAMMA, VIBRATE_OMEGA = 3.0, 50.0
 VIB_PERIODS = 2
 # fig 7's fast floor: omega = 3000 on the paper's stationary floor, from its
 # hot start, in its unit box
-VIBRATE_FAST = {"A_D": 0.1, "omega": 3000, "t_run": 0.2, "kT_start": 1.4, "e": 0.97,
-                "H": 1, "floor": "stationary"}
+VIBRATE_FAST = {**fig7.regime(3000, 0.1), "e": fig7.BOX["e"], "t_run": 0.2,
+                "H": fig7.HEIGHT["stationary"], "floor": "stationary"}
 # a small constant-head silo, swept on a grid of its own (its runs cost the
 # most): long enough for a steady window after sqrt(A/g)
 SILO = {"N": 2500, "width": 40, "a": 10, "t_run": 0.6}
