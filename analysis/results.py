@@ -54,6 +54,22 @@ def coverage_factor(level: float = 0.95, dof: float | None = None) -> float:
     return float(stats.norm.ppf(q) if dof is None else stats.t.ppf(q, dof))
 
 
+def coverage_level(factor: float, dof: int | None = None) -> float:
+    """coverage_factor's inverse: the probability that an error lies within
+    `factor` times its standard error, erf(factor / sqrt 2) for an error
+    known exactly (normal), Student's t on `dof` degrees of freedom for a
+    standard error that is itself the scatter of dof + 1 draws, independent
+    of the one tested."""
+    if not factor >= 0:
+        raise ValueError(f"factor = {factor}: a bound on |error| / its standard error is at least 0")
+    if dof is None:
+        return math.erf(factor / math.sqrt(2.0))
+    if dof < 1:
+        raise ValueError(f"dof = {dof}: a scatter needs at least two draws (dof >= 1)")
+    from scipy import stats
+    return float(2.0 * stats.t.cdf(factor, dof) - 1.0)
+
+
 def mean_interval(values, level: float = 0.95) -> dict:
     """The mean of independent values, its standard error and its
     Student-t confidence interval at `level` (non-finite values left out;

@@ -49,7 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import collision, contact, cost, hopper, settling, sweep, trajectory, vibration
+from . import (collision, contact, cost, hopper, results, settling, sweep, trajectory,
+               vibration)
 
 OBSERVABLES = {
     "collision": ("e_mean", "e_worst", "peak_overlap"),
@@ -280,11 +281,11 @@ def exact_pass(noise: dict) -> dict:
     counts = [int(np.isfinite(np.asarray(n.get("members", []), dtype=float)).sum())
               for n in noise.values()]
     fewest = min((c for c in counts if c > 1), default=None)
-    out = {"known_noise": sweep.exact_pass_probability(sweep.NOISE_BOUND),
-           "known_noise_at_one_noise": sweep.exact_pass_probability(1.0),
+    out = {"known_noise": results.coverage_level(sweep.NOISE_BOUND),
+           "known_noise_at_one_noise": results.coverage_level(1.0),
            "members": fewest, "dof": fewest - 1 if fewest else None}
     if fewest:
-        out["measured_noise"] = sweep.exact_pass_probability(sweep.NOISE_BOUND, fewest - 1)
+        out["measured_noise"] = results.coverage_level(sweep.NOISE_BOUND, fewest - 1)
     return out
 
 
@@ -315,7 +316,6 @@ def hard_reference(points: list[dict], fits: dict) -> dict:
     (gap_from_hard: the model's own error, which no setting of the knobs
     removes), where at least two hard runs give it an error; every soft
     point's error against it (`errors_vs_hard`); and the hard runs' cost."""
-    from . import results
     out = {}
     for scene in dict.fromkeys(p["scene"] for p in points if p.get("hard")):
         hard = [p for p in points if p["scene"] == scene and p.get("hard") and p["ok"]]

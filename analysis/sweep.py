@@ -23,28 +23,10 @@ import numpy as np
 VERLET_LIMIT = 2.0 / math.pi  # dt = 2/w0 = (2/pi) tc (e -> 1): Verlet's bound
 # An error below NOISE_BOUND times its noise (one run's scatter about the
 # reference it is measured against) is not resolved. How often one draw of
-# an exact setting stays within it is exact_pass_probability's: at one
+# an exact setting stays within it is results.coverage_level's: at one
 # noise, a rule with two such observables would refuse an exact setting
 # about every other draw.
 NOISE_BOUND = 2.0
-
-
-def exact_pass_probability(bound: float, dof: int | None = None) -> float:
-    """The probability that one run of an exact setting, its error a draw
-    of the noise itself, errs by less than `bound` times its noise: for a
-    noise known exactly (normal errors) erf(bound / sqrt 2); for a noise
-    that is itself the scatter of dof + 1 members, P(|t| < bound) on
-    Student's t with dof degrees of freedom (the noise estimated from the
-    same kind of draw, independent of the one tested; results.coverage_factor
-    is its inverse)."""
-    if not bound >= 0:
-        raise ValueError(f"bound = {bound}: a bound on |error| / noise is at least 0")
-    if dof is None:
-        return math.erf(bound / math.sqrt(2.0))
-    if dof < 1:
-        raise ValueError(f"dof = {dof}: a scatter needs at least two members (dof >= 1)")
-    from scipy import stats
-    return float(2.0 * stats.t.cdf(bound, dof) - 1.0)
 
 
 # ---- the stiff limit and errors ---------------------------------------------

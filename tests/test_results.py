@@ -4,10 +4,12 @@ The 95% intervals are checked by coverage over many synthetic samples whose
 truth is known (a nominal 95% interval must cover the truth in 93-97% of
 2000 draws), and the resolved flag against a difference that is there and
 one that is not."""
+import math
+
 import numpy as np
 import pytest
 
-from analysis import clogging, results, stability
+from analysis import clogging, results, stability, sweep
 
 DRAWS = 2000
 
@@ -62,3 +64,31 @@ def test_coverage_factor_is_students_t_or_the_normal_quantile():
     assert results.coverage_factor(0.95) == pytest.approx(1.960, abs=5e-4)
     assert results.coverage_factor(0.90) == pytest.approx(1.645, abs=5e-4)
 
+
+def test_coverage_level_is_how_often_an_exact_setting_passes():
+    """The pass probability the docs quote: erf(k / sqrt 2) for a noise
+    known exactly; for a noise that is the scatter of three members,
+    Student's t on 2 degrees of freedom, P(|t| < k) = k / sqrt(2 + k^2);
+    and simulated draws pass that often (a test draw against the scatter
+    of three others, 20 000 times: the binomial s.e. is 0.003)."""
+    assert results.coverage_level(2.0) == pytest.approx(0.9545, abs=1e-4)
+    assert results.coverage_level(1.0) == pytest.approx(0.6827, abs=1e-4)
+    assert results.coverage_level(2.0, 2) == pytest.approx(2 / math.sqrt(6), rel=1e-9)
+    with pytest.raises(ValueError, match="dof"):
+        results.coverage_level(2.0, 0)
+    rng = np.random.default_rng(1992)
+    draws = rng.normal(0.0, 1.0, (20000, 4))
+    noise = np.std(draws[:, 1:], axis=1, ddof=1)
+    passed = np.mean(np.abs(draws[:, 0]) < sweep.NOISE_BOUND * noise)
+    expected = results.coverage_level(sweep.NOISE_BOUND, 2)
+    assert passed == pytest.approx(expected, abs=0.012)
+    # and clearly not the known noise's rate
+    assert abs(passed - results.coverage_level(sweep.NOISE_BOUND)) > 0.1
+
+
+def test_coverage_level_inverts_the_coverage_factor():
+    for dof in (2, 5, 30):
+        k = results.coverage_factor(0.95, dof)
+        assert results.coverage_level(k, dof) == pytest.approx(0.95, abs=1e-9)
+    with pytest.raises(ValueError, match="factor"):
+        results.coverage_level(-1.0)

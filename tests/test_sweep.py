@@ -1,14 +1,13 @@
 """The speed-accuracy rule's choice of each scene's setting
 (analysis/speed_accuracy.py: choose_defaults, on made-up points)."""
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from analysis import speed_accuracy as rule
-from analysis import sweep
+from analysis import results, sweep
 from workflow import schema
 
 FACTS = {"max_dt_over_tc": 0.1, "reference": (0.01, 20),
@@ -86,43 +85,13 @@ def test_an_exact_setting_is_accepted_in_most_draws_and_a_biased_one_refused():
     assert accepted(biased) <= 0.25
 
 
-def test_how_often_an_exact_setting_passes_the_bound():
-    """The pass probability the docs quote: erf(k / sqrt 2) for a noise
-    known exactly; for a noise that is the scatter of three members,
-    Student's t on 2 degrees of freedom, P(|t| < k) = k / sqrt(2 + k^2);
-    and simulated draws pass that often (a test draw against the scatter
-    of three others, 20 000 times: the binomial s.e. is 0.003)."""
-    assert sweep.exact_pass_probability(2.0) == pytest.approx(0.9545, abs=1e-4)
-    assert sweep.exact_pass_probability(1.0) == pytest.approx(0.6827, abs=1e-4)
-    assert sweep.exact_pass_probability(2.0, 2) == pytest.approx(2 / math.sqrt(6), rel=1e-9)
-    with pytest.raises(ValueError, match="dof"):
-        sweep.exact_pass_probability(2.0, 0)
-    rng = np.random.default_rng(1992)
-    draws = rng.normal(0.0, 1.0, (20000, 4))
-    noise = np.std(draws[:, 1:], axis=1, ddof=1)
-    passed = np.mean(np.abs(draws[:, 0]) < sweep.NOISE_BOUND * noise)
-    expected = sweep.exact_pass_probability(sweep.NOISE_BOUND, 2)
-    assert passed == pytest.approx(expected, abs=0.012)
-    # and clearly not the known noise's rate
-    assert abs(passed - sweep.exact_pass_probability(sweep.NOISE_BOUND)) > 0.1
-
-
-def test_the_pass_probability_inverts_the_coverage_factor():
-    from analysis import results
-    for dof in (2, 5, 30):
-        k = results.coverage_factor(0.95, dof)
-        assert sweep.exact_pass_probability(k, dof) == pytest.approx(0.95, abs=1e-9)
-    with pytest.raises(ValueError, match="bound"):
-        sweep.exact_pass_probability(-1.0)
-
-
 def test_the_pass_rates_follow_the_fewest_finite_members():
     """A member without a value (nan) adds no degree of freedom."""
     noise = {"a/x": {"members": [1.0, 1.1, float("nan"), 0.9], "relative_noise": 0.1},
              "a/y": {"members": [1.0, 1.1, 0.9, 1.05], "relative_noise": 0.1}}
     out = rule.exact_pass(noise)
     assert out["members"] == 3 and out["dof"] == 2
-    assert out["measured_noise"] == pytest.approx(sweep.exact_pass_probability(2.0, 2))
+    assert out["measured_noise"] == pytest.approx(results.coverage_level(2.0, 2))
     assert out["known_noise"] > out["measured_noise"] > out["known_noise_at_one_noise"]
     none = rule.exact_pass({"a/x": {"members": [1.0]}})
     assert none["members"] is None and "measured_noise" not in none
