@@ -377,14 +377,6 @@ def test_jammed_bed_stays_within_tolerance(run_scene):
 T_KILL = 0.1    # kill once a checkpoint at or after this time exists
 
 
-def alive(group):
-    try:
-        os.killpg(group, 0)
-        return True
-    except ProcessLookupError:
-        return False
-
-
 def kill_after_checkpoint(rundir, engine, variables, t_kill=T_KILL, timeout=600):
     """Start the runner on the small silo, SIGKILL it and its engine as soon
     as checkpoint.in holds a state at t >= t_kill, and return that
@@ -407,16 +399,20 @@ def kill_after_checkpoint(rundir, engine, variables, t_kill=T_KILL, timeout=600)
             assert time.time() < deadline
             time.sleep(0.05)
     finally:
-        # a crash takes the engine down with its runner
+        # a crash takes the engine down with its runner: the runner's group
+        # and every process of the engine's session (an mpirun's ranks sit
+        # in process groups of their own: LIGGGHTS's outlived a kill of
+        # mpirun's group and wrote a later checkpoint)
         pidfile = rundir / runner.ENGINE_PID
-        groups = [proc.pid] + ([int(pidfile.read_text())] if pidfile.exists() else [])
-        for group in groups:
-            try:
-                os.killpg(group, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        session = int(pidfile.read_text()) if pidfile.exists() else None
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        if session is not None:
+            runner.kill_session(session)
         proc.wait()
-        while any(alive(g) for g in groups[1:]):
+        while session is not None and runner.session_alive(session):
             time.sleep(0.05)
     assert not (rundir / runner.DONE).exists()
     with open(rundir / "silo.txt", "a") as f:

@@ -139,3 +139,39 @@ def test_an_engine_left_running_is_not_joined(tmp_path):
         orphan.wait()
     runner.run(deck, rundir, "lammps", 1, echo=None)
     assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
+
+
+@pytest.mark.engine
+def test_a_rank_that_outlives_its_mpirun_keeps_the_directory(tmp_path):
+    """OpenMPI's mpirun moves each rank to a process group of its own, so a
+    SIGKILL of mpirun's group leaves the rank running (LIGGGHTS's did, and
+    wrote on into its run directory). The rank stays in the engine's
+    session: a new run there refuses to start while any process of that
+    session lives, and starts once runner.kill_session has ended them."""
+    rundir = tmp_path / "r"
+    rundir.mkdir()
+    leader = subprocess.Popen(
+        [sys.executable, "-c", "import os, subprocess, time; "
+         "subprocess.Popen(['sleep', '60'], preexec_fn=lambda: os.setpgid(0, 0)); "
+         "time.sleep(60)"], start_new_session=True)
+    (rundir / runner.ENGINE_PID).write_text(f"{leader.pid}\n")
+    deck = tmp_path / "short.in"
+    deck.write_text("print 'SHORT RESULT: ok 1'\n")
+    try:
+        deadline = time.time() + 10
+        while len(runner.session_pids(leader.pid)) < 2:     # the rank has started
+            assert time.time() < deadline
+            time.sleep(0.02)
+        os.killpg(leader.pid, signal.SIGKILL)               # mpirun's group only
+        leader.wait()
+        assert runner.session_pids(leader.pid), "the rank did not outlive its leader"
+        with pytest.raises(runner.RunError, match="still running"):
+            runner.run(deck, rundir, "lammps", 1, echo=None)
+    finally:
+        runner.kill_session(leader.pid)
+    deadline = time.time() + 10
+    while runner.session_alive(leader.pid):
+        assert time.time() < deadline
+        time.sleep(0.02)
+    runner.run(deck, rundir, "lammps", 1, echo=None)
+    assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()

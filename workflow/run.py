@@ -369,24 +369,62 @@ class RunLock:
         return False
 
 
-def refuse_if_engine_alive(rundir: Path) -> None:
-    """Raise RunError if the engine of an earlier run in `rundir` is still
-    running (its runner was killed without passing the signal on): two
-    engines would write the same files."""
-    pidfile = rundir / ENGINE_PID
+def session_pids(sid: int) -> list[int]:
+    """The processes of session `sid` (Linux /proc). The runner starts each
+    engine in a session of its own, and every process of the MPI job stays
+    in it: OpenMPI's mpirun moves each rank to a process group of its own
+    (measured: LIGGGHTS's rank outlived a SIGKILL of mpirun's group and
+    wrote on), but not out of the session."""
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rpartition(")")[2].split()
+        except OSError:
+            continue            # the process ended while the list was read
+        # after the command: state, ppid, pgrp, session
+        if len(fields) > 3 and fields[0] != "Z" and int(fields[3]) == sid:
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def session_alive(sid: int) -> bool:
+    """Whether any process of the engine's session `sid` runs (without
+    /proc: whether its leader's process group does)."""
+    if Path("/proc/self/stat").exists():
+        return bool(session_pids(sid))
     try:
-        pgid = int(pidfile.read_text())
-    except (FileNotFoundError, ValueError):
-        return
-    try:
-        os.killpg(pgid, 0)
+        os.killpg(sid, 0)
     except ProcessLookupError:
-        pidfile.unlink(missing_ok=True)
-        return
+        return False
     except PermissionError:
         pass
-    raise RunError(f"an engine of an earlier run (process group {pgid}) is still "
-                   f"running in {rundir}: stop it (kill -- -{pgid}) or wait for it")
+    return True
+
+
+def kill_session(sid: int, signum: int = signal.SIGKILL) -> None:
+    """Send `signum` to every process of session `sid` (an engine's MPI job,
+    its ranks included)."""
+    for pid in session_pids(sid) if Path("/proc/self/stat").exists() else [-sid]:
+        try:
+            os.kill(pid, signum)
+        except ProcessLookupError:
+            pass
+
+
+def refuse_if_engine_alive(rundir: Path) -> None:
+    """Raise RunError if the engine of an earlier run in `rundir` is still
+    running (its runner, or its mpirun, was killed without passing the
+    signal on): two engines would write the same files."""
+    pidfile = rundir / ENGINE_PID
+    try:
+        sid = int(pidfile.read_text())
+    except (FileNotFoundError, ValueError):
+        return
+    if not session_alive(sid):
+        pidfile.unlink(missing_ok=True)
+        return
+    raise RunError(f"an engine of an earlier run (session {sid}) is still "
+                   f"running in {rundir}: stop it (pkill -KILL -s {sid}) or wait for it")
 
 
 def clear_outputs(rundir: Path) -> None:
@@ -563,8 +601,9 @@ def _launch(deck, rundir, engine, np_ranks, variables, echo, resumed) -> Outcome
                                 stdout=subprocess.PIPE, errors="replace",
                                 stderr=subprocess.STDOUT,
                                 start_new_session=True)
-        # the engine's process group, for a later run in this directory to
-        # see whether it outlived a runner killed with SIGKILL
+        # the engine's session (and its leader's process group), for a later
+        # run in this directory to see whether it outlived a runner killed
+        # with SIGKILL
         (rundir / ENGINE_PID).write_text(f"{proc.pid}\n")
         outcome = _follow(proc, screen, rundir, echo)
     cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
