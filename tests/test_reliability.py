@@ -107,6 +107,21 @@ def test_an_input_of_one_engine_is_judged_on_that_engine():
         figures.variant_name(fig, {"t_c": "1e-4"})
 
 
+def test_a_setting_is_judged_beside_the_others():
+    """lammps_pair history holds Coulomb friction only: silo_depth's default
+    MUS (0 and 0.5) give it a frictionless silo, which is refused, naming
+    the input; beside MUS=0.5 every run holds it and the figure is a
+    variant of both (it was refused there too, each setting having been
+    judged alone, at the other's default)."""
+    fig = figures.figure("silo_depth")
+    assert figures.variant_name(fig, {"mus": "0.5", "lammps_pair": "history"}) \
+        == "lammps_pair~history_mus~0.5"
+    with pytest.raises(figures.SettingError, match="lammps_pair history holds Coulomb friction"):
+        figures.variant_name(fig, {"lammps_pair": "history"})
+    # a setting that changes no run beside the others is still left out
+    assert figures.variant_name(fig, {"mus": "0.5", "e": "0.95"}) == "mus~0.5"
+
+
 # ---- 6: every file a run or a figure reads ------------------------------------
 def test_a_mesh_is_in_the_digest_of_the_runs_that_read_it(tmp_path, monkeypatch):
     copy = tmp_path / "decks"

@@ -33,6 +33,7 @@ from pathlib import Path
 import jinja2
 
 from analysis.beverloo import rate_ratios as beverloo_rate_ratios
+from analysis.results import mean_interval
 from analysis.results import coverage_factor
 from workflow import figures, probes, schema
 from workflow import run
@@ -129,7 +130,8 @@ def environment(fig: dict | None = None) -> jinja2.Environment:
     env.globals.update(fig=load_figures() if fig is None else fig, deck=deck,
                        figures=figures, schema=schema, math=math, refusals=refusals,
                        deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK, t95=t95,
-                       z95=z95(), beverloo_rate_ratios=beverloo_rate_ratios)
+                       z95=z95(), beverloo_rate_ratios=beverloo_rate_ratios,
+                       mean_interval=mean_interval)
     return env
 
 

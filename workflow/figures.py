@@ -475,17 +475,18 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     """'' for the default figure, else the canonical KEY~VALUE_... name of
     the settings that change it (settings that leave every run as it is are
     left out). NP is one of them: runs on other ranks are other runs."""
-    # a setting is judged on the engine the settings choose: an input of
-    # one engine only (edmd's t_c) is no input of the default engine
-    engine = {k: v for k, v in settings.items() if k == "engine"}
-    default_runs = runs(fig, {})
-    engine_runs = runs(fig, engine) if engine else default_runs
+    # a setting is judged beside the others, not alone: an input of one
+    # engine only (edmd's t_c) is no input of the default engine, and a
+    # model's option may hold only beside another setting (lammps_pair
+    # history beside the friction MUS gives)
+    given_runs = runs(fig, settings)
     kept = {}
     for name, text in sorted(settings.items()):
-        if name == "engine":
-            changes_runs = engine_runs != default_runs
-        else:
-            changes_runs = runs(fig, {**engine, name: text}) != engine_runs
+        others = {k: v for k, v in settings.items() if k != name}
+        try:
+            changes_runs = runs(fig, others) != given_runs
+        except SettingError:
+            changes_runs = True     # the others are refused without it
         if changes_runs or (name in fig.settings and
                             resolve_settings(fig, {name: text})[name] != fig.settings[name]):
             kept[name] = text
