@@ -409,11 +409,9 @@ def kill_after_checkpoint(rundir, engine, variables, t_kill=T_KILL, timeout=600)
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
-        if session is not None:
-            runner.kill_session(session)
         proc.wait()
-        while session is not None and runner.session_alive(session):
-            time.sleep(0.05)
+        if session is not None:
+            assert runner.end_session(session), f"the engine's session {session} lives on"
     assert not (rundir / runner.DONE).exists()
     with open(rundir / "silo.txt", "a") as f:
         f.write(f"{ck['t'] + 0.01} 1 2 3 4 5 6\n")

@@ -120,6 +120,14 @@ def test_a_setting_is_judged_beside_the_others():
         figures.variant_name(fig, {"lammps_pair": "history"})
     # a setting that changes no run beside the others is still left out
     assert figures.variant_name(fig, {"mus": "0.5", "e": "0.95"}) == "mus~0.5"
+    # of two spellings of one input one names the figure (each alone leaves
+    # the runs as they are beside the other; both were left out, and the
+    # default figure built in the variant's place)
+    fig6 = figures.figure("fig6")
+    both = {"t_min": "0.2", "bed.t_min": "0.2"}
+    name = figures.variant_name(fig6, both)
+    assert name and figures.runs(fig6, figures.parse_variant(fig6, name)) == \
+        figures.runs(fig6, both) != figures.runs(fig6, {})
 
 
 # ---- 6: every file a run or a figure reads ------------------------------------

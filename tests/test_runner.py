@@ -175,3 +175,25 @@ def test_a_rank_that_outlives_its_mpirun_keeps_the_directory(tmp_path):
         time.sleep(0.02)
     runner.run(deck, rundir, "lammps", 1, echo=None)
     assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
+
+
+@pytest.mark.engine
+def test_a_process_the_engine_leaves_behind_ends_with_its_run(tmp_path):
+    """An engine that exits leaving a process of its session behind, in a
+    process group of its own (as an mpirun killed alone leaves its ranks):
+    the runner ends that process before it calls the run finished, and
+    removes engine.pid only once the session is empty."""
+    rundir = tmp_path / "r"
+    marker = f"left-behind-{os.getpid()}-{time.time_ns()}"
+    script = tmp_path / "leave.sh"
+    script.write_text(f"{sys.executable} -c 'import os, time; os.setpgid(0, 0); "
+                      f"time.sleep(60)' {marker} > /dev/null 2>&1 &\n")
+    deck = tmp_path / "leave.in"
+    deck.write_text(f"shell sh {script}\nprint 'SHORT RESULT: ok 1'\n")
+    try:
+        runner.run(deck, rundir, "lammps", 1, echo=None)
+        assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
+        left = subprocess.run(["pgrep", "-f", marker], capture_output=True)
+        assert left.returncode == 1, "a process of the engine's session outlived its run"
+    finally:
+        subprocess.run(["pkill", "-KILL", "-f", marker])

@@ -478,18 +478,25 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     # a setting is judged beside the others, not alone: an input of one
     # engine only (edmd's t_c) is no input of the default engine, and a
     # model's option may hold only beside another setting (lammps_pair
-    # history beside the friction MUS gives)
+    # history beside the friction MUS gives). Settings are left out one at
+    # a time, each only if the runs stay those of all of them: of two
+    # spellings of one input (t_min, bed.t_min) one is kept.
     given_runs = runs(fig, settings)
-    kept = {}
+    kept = dict(settings)
     for name, text in sorted(settings.items()):
-        others = {k: v for k, v in settings.items() if k != name}
+        if name in fig.settings and \
+                resolve_settings(fig, {name: text})[name] != fig.settings[name]:
+            continue                # a figure setting off its default names the figure
+        trial = {k: v for k, v in kept.items() if k != name}
         try:
-            changes_runs = runs(fig, others) != given_runs
+            same = runs(fig, trial) == given_runs
         except SettingError:
-            changes_runs = True     # the others are refused without it
-        if changes_runs or (name in fig.settings and
-                            resolve_settings(fig, {name: text})[name] != fig.settings[name]):
-            kept[name] = text
+            same = False            # the others are refused without it
+        if same:
+            kept = trial
+    if runs(fig, kept) != given_runs:   # the name must plan the runs it names
+        raise SettingError(f"{fig.name}: the settings {sorted(settings)} name no variant "
+                           "that plans their runs")
     if not kept:
         return ""
     parts = []

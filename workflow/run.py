@@ -375,40 +375,48 @@ def session_pids(sid: int) -> list[int]:
     in it: OpenMPI's mpirun moves each rank to a process group of its own
     (measured: LIGGGHTS's rank outlived a SIGKILL of mpirun's group and
     wrote on), but not out of the session."""
+    if not Path("/proc/self/stat").exists():
+        # no /proc (BSD, macOS): pgrep reads the session from the kernel
+        found = subprocess.run(["pgrep", "-s", str(sid)], capture_output=True, text=True)
+        return [int(p) for p in found.stdout.split()]
     pids = []
     for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
-            fields = stat.read_text().rpartition(")")[2].split()
+            # bytes: a command name cut at 15 bytes may not be UTF-8
+            fields = stat.read_bytes().rpartition(b")")[2].split()
         except OSError:
             continue            # the process ended while the list was read
         # after the command: state, ppid, pgrp, session
-        if len(fields) > 3 and fields[0] != "Z" and int(fields[3]) == sid:
+        if len(fields) > 3 and fields[0] != b"Z" and int(fields[3]) == sid:
             pids.append(int(stat.parent.name))
     return pids
 
 
 def session_alive(sid: int) -> bool:
-    """Whether any process of the engine's session `sid` runs (without
-    /proc: whether its leader's process group does)."""
-    if Path("/proc/self/stat").exists():
-        return bool(session_pids(sid))
-    try:
-        os.killpg(sid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        pass
-    return True
+    """Whether any process of the engine's session `sid` runs."""
+    return bool(session_pids(sid))
 
 
 def kill_session(sid: int, signum: int = signal.SIGKILL) -> None:
     """Send `signum` to every process of session `sid` (an engine's MPI job,
     its ranks included)."""
-    for pid in session_pids(sid) if Path("/proc/self/stat").exists() else [-sid]:
+    for pid in session_pids(sid):
         try:
             os.kill(pid, signum)
-        except ProcessLookupError:
+        except (ProcessLookupError, PermissionError):
             pass
+
+
+def end_session(sid: int, timeout: float = 10.0) -> bool:
+    """SIGKILL what is left of session `sid` and wait for it to end; False
+    if some process of it still runs after `timeout` seconds."""
+    deadline = time.time() + timeout
+    while session_alive(sid):
+        if time.time() > deadline:
+            return False
+        kill_session(sid)
+        time.sleep(0.05)
+    return True
 
 
 def refuse_if_engine_alive(rundir: Path) -> None:
@@ -643,7 +651,11 @@ def _follow(proc, screen, rundir: Path, echo) -> Outcome:
                 last_progress = time.time()
                 echo(f"[{rundir.name}] {line.rstrip()}")
         out.status = proc.wait()
-        (rundir / ENGINE_PID).unlink(missing_ok=True)
+        # an mpirun killed on its own leaves its ranks running, each in a
+        # process group of its own but in the engine's session: they end
+        # here, or the engine.pid stays for the next run to refuse
+        if end_session(proc.pid):
+            (rundir / ENGINE_PID).unlink(missing_ok=True)
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
