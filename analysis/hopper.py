@@ -337,16 +337,21 @@ DEPTH_BINS = 8
 
 
 def depth_curve(run: HopperRun, n_bins: int = DEPTH_BINS) -> dict:
-    """Steady-stage exit velocity binned by fill height, normalised by the
-    initial fill height h0 and Torricelli's sqrt(2 g h0), and the exponent of
-    v ~ h^b fitted on log axes; t_half: the median exit time [T]."""
+    """Steady-stage exit velocity binned by fill height (exits of one fill
+    height in the order they left), normalised by the initial fill height
+    h0 and Torricelli's sqrt(2 g h0), and the exponent of v ~ h^b fitted
+    on log axes; t_half: the median exit time [T]."""
     summary = steady_summary(run)
     heights = run.fill_heights
     h0 = heights[0]
     v0 = np.sqrt(2 * run.model["g"] * h0)
     h = np.interp(run.exits.t, run.t, heights)
     sel = (run.exits.t >= summary["t1"]) & (run.exits.t < summary["t2"]) & (h > 0)
-    bins = [b for b in np.array_split(np.argsort(h[sel]), n_bins) if len(b)]
+    # a stable sort: exits share fill heights (the height is sampled, the
+    # exits are not), and an unstable sort orders such ties by its
+    # implementation (numpy's AVX-512 sort differs from its other one), which
+    # moved exits between bins from one machine to another
+    bins = [b for b in np.array_split(np.argsort(h[sel], kind="stable"), n_bins) if len(b)]
     if len(bins) < 3:
         raise DataError(f"{run.path}: {int(sel.sum())} exits in the steady stage, too few "
                         "to bin by fill height: the hole jammed or the run was cut short")
@@ -367,7 +372,7 @@ def depth_bins(run: HopperRun, row: dict, n_bins: int = DEPTH_BINS) -> dict:
     ex = run.exits
     h = np.interp(ex.t, run.t, run.fill_heights)
     sel = (ex.t >= row["t1"]) & (ex.t < row["t2"])
-    bins = np.array_split(np.argsort(h[sel]), n_bins)
+    bins = np.array_split(np.argsort(h[sel], kind="stable"), n_bins)   # ties: depth_curve
     return {"sqrt_h": [np.sqrt(h[sel][b]).mean() for b in bins if len(b)],
             "v": [ex.speed[sel][b].mean() for b in bins if len(b)],
             "v_err": [ex.speed[sel][b].std() / np.sqrt(len(b)) for b in bins if len(b)]}

@@ -307,10 +307,15 @@ def onset_bracket(gamma, fluid) -> dict:
     `first_fluid`, the smallest Gamma from which every bed on the grid is
     fluid, and `last_at_rest`, the grid point below it (nan where the grid
     does not bracket the onset: no bed fluid at its top, or fluid from its
-    first point)."""
-    order = np.argsort(np.asarray(gamma, dtype=float))
-    g = np.asarray(gamma, dtype=float)[order]
-    f = np.asarray(fluid, dtype=bool)[order]
+    first point). Beds at one Gamma count together: the onset is above a
+    Gamma where any bed is at rest."""
+    g = np.asarray(gamma, dtype=float)
+    f = np.asarray(fluid, dtype=bool)
+    # by Gamma, and at one Gamma the fluid beds before those at rest, so that
+    # the last bed at rest is the last of its Gamma (an unstable sort left
+    # the order of such ties to its implementation)
+    order = np.lexsort((~f, g))
+    g, f = g[order], f[order]
     out = {"last_at_rest": float("nan"), "first_fluid": float("nan")}
     if g.size == 0 or not f[-1]:
         return out

@@ -153,3 +153,23 @@ def test_exit_crossing_extrapolation():
     assert t[8] == pytest.approx(1000 * dt - slow_y / slow_vy, rel=1e-9)
     with pytest.raises(trajectory.DataError, match="not falling"):
         hopper.exits_at_crossing(np.array([[1000, 9, 0.5, -0.01, 0.0, 0.2]]), dt, g)
+
+
+def test_exits_of_one_fill_height_are_binned_in_the_order_they_left():
+    """The fill height is sampled frame by frame and holds still between
+    some frames, so exits share heights: depth_bins (and depth_curve) put
+    such ties in the order the disks left, whatever the sort's
+    implementation (numpy's AVX-512 sort ordered them otherwise and moved
+    fig 1's bins from one machine to another)."""
+    from types import SimpleNamespace
+    frames = np.arange(11.0)
+    heights = np.repeat([10.0, 8.0, 6.0, 4.0, 2.0, 1.0], 2)[:11]    # plateaus
+    t = np.linspace(0.0, 10.0, 2001)[:-1]
+    run = SimpleNamespace(exits=SimpleNamespace(t=t, speed=np.arange(t.size, dtype=float)),
+                          t=frames, fill_heights=heights)
+    h = np.interp(t, frames, heights)
+    assert np.unique(h).size < 0.6 * t.size          # ties, many of them
+    order = sorted(range(t.size), key=lambda i: (h[i], i))
+    expected = [run.exits.speed[b].mean() for b in np.array_split(np.array(order), 8)]
+    got = hopper.depth_bins(run, {"t1": 0.0, "t2": 10.0}, n_bins=8)
+    assert got["v"] == expected

@@ -301,6 +301,15 @@ def test_a_gas_has_no_free_surface():
         == pytest.approx(0.2)
 
 
+def test_onset_bracket_counts_the_beds_of_one_gamma_together():
+    """Two beds at Gamma = 2, one fluid and one at rest: the onset is above
+    2 whichever comes first (the first fluid Gamma had been 2 when the
+    fluid bed sorted after the one at rest)."""
+    for fluid in ([False, True, False, True], [False, False, True, True]):
+        assert vibration.onset_bracket([1.0, 2.0, 2.0, 3.0], fluid) == \
+            {"last_at_rest": 2.0, "first_fluid": 3.0}
+
+
 def test_onset_bracket_is_the_last_bed_at_rest_and_the_first_fluid():
     """Along a path in Gamma: the onset lies between the last bed at rest and
     the first Gamma from which every bed is fluid (a fluid bed below a bed at
