@@ -132,20 +132,26 @@ def start_engine(cmd, cwd, env) -> subprocess.Popen:
 
 
 def kill_after_checkpoint(proc, rundir, t_min: float) -> None:
-    """SIGKILL the engine once its checkpoint has reached t >= t_min."""
+    """SIGKILL the engine once its checkpoint has reached t >= t_min. The
+    engine is stopped (SIGSTOP) while its checkpoint is read and runs a few
+    milliseconds between reads: a small hopper's whole run past t_min took
+    40 ms, so a poll that left it running missed it on a loaded machine
+    (the engine had finished and removed its checkpoint)."""
     deadline = time.time() + 120
     while time.time() < deadline:
         assert proc.poll() is None, \
             f"the engine ended (status {proc.returncode}) before a checkpoint at t >= {t_min}"
+        proc.send_signal(signal.SIGSTOP)
         try:
             ck = checkpoint.read(rundir) if (rundir / "checkpoint.in").exists() else None
         except checkpoint.CheckpointError:
-            # read between the engine's next checkpoint.in and its removal of
-            # the data file the one before named: poll again
+            # stopped between its next checkpoint.in and its removal of the
+            # data file the one before named: read again
             ck = None
         if ck and ck["t"] >= t_min:
             break
-        time.sleep(0.02)
+        proc.send_signal(signal.SIGCONT)
+        time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
 

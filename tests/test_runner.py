@@ -158,8 +158,17 @@ def test_a_rank_that_outlives_its_mpirun_keeps_the_directory(tmp_path):
     deck = tmp_path / "short.in"
     deck.write_text("print 'SHORT RESULT: ok 1'\n")
     try:
+        def ranks():    # processes of the session in a group of their own
+            out = []
+            for pid in runner.session_pids(leader.pid):
+                try:
+                    if pid != leader.pid and os.getpgid(pid) == pid:
+                        out.append(pid)
+                except ProcessLookupError:
+                    pass
+            return out
         deadline = time.time() + 10
-        while len(runner.session_pids(leader.pid)) < 2:     # the rank has started
+        while not ranks():      # forked is not enough: it must have left the group
             assert time.time() < deadline
             time.sleep(0.02)
         os.killpg(leader.pid, signal.SIGKILL)               # mpirun's group only
