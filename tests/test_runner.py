@@ -147,7 +147,7 @@ def test_a_rank_that_outlives_its_mpirun_keeps_the_directory(tmp_path):
     SIGKILL of mpirun's group leaves the rank running (LIGGGHTS's did, and
     wrote on into its run directory). The rank stays in the engine's
     session: a new run there refuses to start while any process of that
-    session lives, and starts once runner.kill_session has ended them."""
+    session lives, and starts once runner.end_session has ended them."""
     rundir = tmp_path / "r"
     rundir.mkdir()
     leader = subprocess.Popen(
@@ -177,11 +177,8 @@ def test_a_rank_that_outlives_its_mpirun_keeps_the_directory(tmp_path):
         with pytest.raises(runner.RunError, match="still running"):
             runner.run(deck, rundir, "lammps", 1, echo=None)
     finally:
-        runner.kill_session(leader.pid)
-    deadline = time.time() + 10
-    while runner.session_alive(leader.pid):
-        assert time.time() < deadline
-        time.sleep(0.02)
+        ended = runner.end_session(leader.pid)
+    assert ended, "runner.end_session left the session running"
     runner.run(deck, rundir, "lammps", 1, echo=None)
     assert (rundir / "done.json").exists() and not (rundir / runner.ENGINE_PID).exists()
 

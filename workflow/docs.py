@@ -33,8 +33,7 @@ from pathlib import Path
 import jinja2
 
 from analysis.beverloo import rate_ratios as beverloo_rate_ratios
-from analysis.results import mean_interval
-from analysis.results import coverage_factor
+from analysis.results import coverage_factor, mean_interval
 from workflow import figures, probes, schema
 from workflow import run
 

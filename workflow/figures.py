@@ -479,8 +479,9 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
     # engine only (edmd's t_c) is no input of the default engine, and a
     # model's option may hold only beside another setting (lammps_pair
     # history beside the friction MUS gives). Settings are left out one at
-    # a time, each only if the runs stay those of all of them: of two
-    # spellings of one input (t_min, bed.t_min) one is kept.
+    # a time, each only if the runs stay those of all of them (so the kept
+    # ones always plan them): of two spellings of one input (t_min,
+    # bed.t_min) one is kept.
     given_runs = runs(fig, settings)
     kept = dict(settings)
     for name, text in sorted(settings.items()):
@@ -494,9 +495,6 @@ def variant_name(fig: Figure, settings: dict[str, str]) -> str:
             same = False            # the others are refused without it
         if same:
             kept = trial
-    if runs(fig, kept) != given_runs:   # the name must plan the runs it names
-        raise SettingError(f"{fig.name}: the settings {sorted(settings)} name no variant "
-                           "that plans their runs")
     if not kept:
         return ""
     parts = []
