@@ -550,3 +550,40 @@ def rate_ratios(baseline: list[dict], control: list[dict], level: float = 0.95) 
                     "W": c["W"], "W_err": c["W_err"], "ratio": r, "ratio_err": r_err,
                     "resolved_from_1": bool(abs(r - 1.0) > z * r_err)})
     return out
+
+
+def head_dependence(head, v0, v0_err, g: float, level: float = 0.95) -> dict:
+    """Does the outlet velocity of a constant-head silo depend on its head?
+    Runs of one silo filled to heads `head` [L], each with its outlet
+    centre velocity v0 and that velocity's own error v0_err [L/T] (over the
+    run's time windows). v0 against sqrt(head): the line weighted by
+    1/v0_err, its slope [sqrt(L)/T] with the standard error from the
+    scatter about the line (numpy's scaled covariance), the slope's
+    `level` interval (Student's t on n - 2 degrees of freedom) and whether
+    it excludes 0, the slope over Torricelli's sqrt(2 g) (a fluid's v =
+    sqrt(2 g h)); and the heads' spread: v0's standard deviation over the
+    runs, over its mean and over the largest and the smallest error bar.
+    Where no slope is resolved, that spread is the scatter from run to run
+    if v0 does not depend on the head, which error bars smaller than it
+    understate. Slopes are nan with fewer than 3 runs, the spread with
+    fewer than 2."""
+    h, v, e = (np.asarray(x, dtype=float) for x in (head, v0, v0_err))
+    n = h.size
+    torricelli = float(np.sqrt(2.0 * g))
+    out = {"torricelli_slope": torricelli, "n_runs": n, "level": level,
+           "slope_v0_vs_sqrt_h": float("nan"), "slope_err": float("nan"),
+           "slope_dof": n - 2, "slope_interval": [float("nan")] * 2,
+           "slope_resolved": False, "slope_over_torricelli": float("nan")}
+    if n >= 3:
+        coef, cov = np.polyfit(np.sqrt(h), v, 1, w=1 / np.maximum(e, 1e-9), cov=True)
+        slope, err = float(coef[0]), float(np.sqrt(cov[0, 0]))
+        half = coverage_factor(level, n - 2) * err
+        out.update(slope_v0_vs_sqrt_h=slope, slope_err=err,
+                   slope_interval=[slope - half, slope + half],
+                   slope_resolved=bool(abs(slope) > half),
+                   slope_over_torricelli=slope / torricelli)
+    sd = float(np.std(v, ddof=1)) if n >= 2 else float("nan")
+    out["v0_spread"] = {"sd": sd, "over_mean": sd / float(np.mean(v)) if n else float("nan"),
+                        "over_error_bars": [sd / float(e.max()), sd / float(e.min())]
+                        if n >= 2 else [float("nan")] * 2}
+    return out

@@ -34,6 +34,21 @@ def loop_lines(rundir: str | Path) -> list[tuple[float, int, int]]:
     return out
 
 
+def first_run_from(steps: list[int], fraction: float) -> int:
+    """Index of the first run command that starts at or after `fraction`
+    (0 to 1) of a run's steps, given each run command's steps in order:
+    the timed part of a run whose early steps are a transient (the
+    silo's bed collapsing from its lattice). len(steps) when none does."""
+    if not 0.0 <= fraction <= 1.0:
+        raise ValueError(f"fraction = {fraction}: must be within [0, 1]")
+    start, total = 0, sum(steps)
+    for i, n in enumerate(steps):
+        if start >= fraction * total:
+            return i
+        start += n
+    return len(steps)
+
+
 def event_counts(rundir: str | Path) -> dict:
     """The event-driven engine's closing line (EDMD EVENTS: name value
     pairs) as a dict of numbers: events, seconds (its loop's wall seconds,

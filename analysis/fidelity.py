@@ -58,18 +58,24 @@ def drain_numbers(d: Path) -> dict:
 
 
 def regime_key(values: dict) -> str:
+    """The key of the paper's numbers for its vibrated regime at these
+    omega and A_D (analysis/paper.py: "3000_0.1", "3000_0.2", "22");
+    KeyError for a regime the paper has no numbers of."""
     omega, A = float(values["omega"]), float(values["A_D"])
-    return "22" if omega == 22 else f"3000_{A:g}"
+    ref = paper.VIBRATED.get(omega)
+    if ref is None or A not in ref["A_over_D"]:
+        raise KeyError(f"the paper has no vibrated regime omega = {omega:g}, A = {A:g} D")
+    return "22" if omega == 22 else f"{omega:g}_{A:g}"
 
 
 def paper_collisions(values: dict) -> int | None:
     """The paper's count of collisions after which it quotes the final
     temperature of its vibrated run at these omega and A_D; None at any
     other omega or A_D (a run of none of the paper's regimes)."""
-    ref = paper.VIBRATED.get(float(values["omega"]))
-    if ref is None or float(values["A_D"]) not in ref["A_over_D"]:
+    try:
+        return paper.VIBRATED_COLLISIONS[regime_key(values)]
+    except KeyError:
         return None
-    return paper.VIBRATED_COLLISIONS[regime_key(values)]
 
 
 def vibrate_numbers(d: Path) -> dict:

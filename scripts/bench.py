@@ -41,21 +41,35 @@ LAMMPS_ROW = re.compile(r"^(Pair|Neigh|Comm|Output|Modify|Other)\s*\|\s*([\d.eE+
                         r"\s*\|\s*([\d.eE+-]+)(?:\s*\|\s*([\d.eE+-]+))?", re.M)
 
 
-def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
+def _tables(rundir: Path, first: int) -> list[str]:
+    """The output of each run command from the `first` on (0: every one),
+    each from its Loop time line to the next: its timing table."""
+    text = (Path(rundir) / "screen.log").read_text(errors="replace")
+    return text.split("Loop time of")[1:][first:]
+
+
+def _rank_block(table: str) -> str:
+    """LAMMPS's "MPI task timing breakdown" block of a run command's
+    output (not the thread tables an OpenMP style adds below it)."""
+    block = re.search(r"^MPI task timing breakdown:\n(.*?)(?:\n\s*\n|\Z)", table,
+                      flags=re.M | re.S)
+    return block.group(1) if block else ""
+
+
+def breakdown(rundir: Path, first: int = 0) -> dict | None:
     """Seconds per section of the engine's timing tables, summed over the
-    run commands (last_only: the last one, as the chute and lj are timed).
-    Each table follows its run's Loop time line. LAMMPS prints a table
+    run commands from the `first` on (the timed ones: the chute and lj
+    time their last, the silo its flowing part). Each table follows its
+    run's Loop time line. LAMMPS prints a table
     (`Pair | min | avg | max ...`, Other with its avg only); LIGGGHTS 3.8
     prints `Pair  time (%) = s (pct)` lines and has no Modify line (its
     fixes are in Other). None when the runs printed no table (the silo's
     re-feed loop runs with `pre no post no`): no breakdown, rather than
     one of zeros."""
-    text = (Path(rundir) / "screen.log").read_text(errors="replace")
-    tables = text.split("Loop time of")[1:]
     out = {k: 0.0 for k in SECTIONS}
     found = False
-    for table in tables[-1:] if last_only else tables:
-        for m in LAMMPS_ROW.finditer(table):
+    for table in _tables(rundir, first):
+        for m in LAMMPS_ROW.finditer(_rank_block(table)):
             out[m.group(1)] += float(m.group(3))        # the avg column
             found = True
         for m in re.finditer(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = ([\d.eE+-]+)",
@@ -65,22 +79,20 @@ def breakdown(rundir: Path, last_only: bool = False) -> dict | None:
     return out if found else None
 
 
-def slowest_rank(rundir: Path, last_only: bool = False) -> dict | None:
+def slowest_rank(rundir: Path, first: int = 0) -> dict | None:
     """Per section of LAMMPS's timing tables (their "MPI task timing
     breakdown" blocks), the slowest rank's seconds over the mean rank's,
-    summed over the run commands (last_only: the last one): the max column
+    summed over the run commands from the `first` on: the max column
     over the avg column. Every step waits for the slowest rank, so Pair at
     1.4 means the ranks idle on average for 0.4 of the mean Pair time (on
     2 ranks the faster one for 0.8 of it), timed in their Comm. None on
     one rank and for LIGGGHTS, whose tables have no columns per rank."""
-    text = (Path(rundir) / "screen.log").read_text(errors="replace")
-    if re.search(r" on 1 procs for", text):
+    tables = _tables(rundir, first)
+    if any(re.match(r" \S+ on 1 procs for", t) for t in tables):
         return None
-    blocks = re.findall(r"^MPI task timing breakdown:\n(.*?)(?:\n\s*\n|\Z)", text,
-                        flags=re.M | re.S)
     mean, slowest = {}, {}
-    for block in blocks[-1:] if last_only else blocks:
-        for m in LAMMPS_ROW.finditer(block):
+    for table in tables:
+        for m in LAMMPS_ROW.finditer(_rank_block(table)):
             if m.group(4) is None:          # Other: no column per rank
                 continue
             mean[m.group(1)] = mean.get(m.group(1), 0.0) + float(m.group(3))
@@ -97,13 +109,28 @@ def neighbours(rundir: Path) -> dict:
             "neighbour_builds": int(builds[-1]) if builds else None}
 
 
-def measure(rundir: Path, label: str) -> dict:
+def timed_from(params: dict, timed_from_t: dict) -> int:
+    """The first run command a configuration is timed from: the chute's
+    and lj's timed run alone (their last); a scene in `timed_from_t`
+    (scene: T) from the run command that starts at T of its t_run
+    (workflow/plans/bench.py: the silo once its bed has come down from
+    its lattice); every other from the first."""
+    if params["scene"] in ("chute", "bench_lj"):
+        return -1
+    if params["scene"] in timed_from_t:
+        t_run = float(params["values"]["t_run"])
+        return cost.first_run_from([n for _, n, _ in cost.loop_lines(params["dir"])],
+                                   timed_from_t[params["scene"]] / t_run)
+    return 0
+
+
+def measure(rundir: Path, label: str, timed_from_t: dict) -> dict:
     record = trajectory.read_run(rundir)
     params = trajectory.read_json(Path(rundir) / "params.json")
-    loops = cost.loop_lines(rundir)
-    timed_last = params["scene"] in ("chute", "bench_lj")
-    if timed_last:
-        loops = loops[-1:]          # the timed run alone
+    first = timed_from({**params, "dir": rundir}, timed_from_t)
+    loops = cost.loop_lines(rundir)[first:]
+    if not loops:
+        raise cost.DataError(f"{rundir}: no run command past its untimed start")
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
     atom_steps = sum(n * a for _, n, a in loops)
@@ -114,8 +141,8 @@ def measure(rundir: Path, label: str) -> dict:
             "atoms": round(atom_steps / steps), "steps": steps,
             "loop_seconds": seconds, "wall_seconds": record["wall_seconds"],
             "atom_steps_per_second": atom_steps / seconds,
-            "timing_breakdown_seconds": breakdown(rundir, timed_last), **neighbours(rundir),
-            "slowest_rank_over_mean": slowest_rank(rundir, timed_last),
+            "timing_breakdown_seconds": breakdown(rundir, first), **neighbours(rundir),
+            "slowest_rank_over_mean": slowest_rank(rundir, first),
             "run": params["name"]}
 
 
@@ -187,7 +214,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     events = median_runs([measure_events(d, role.rsplit("/", 2)[0])
                           for role, d in runs.items() if kinds[role] == "edmd"],
                          "events_per_second")
-    rows = median_runs([measure(d, role.rsplit("/", 2)[0]) for role, d in runs.items()
+    rows = median_runs([measure(d, role.rsplit("/", 2)[0], facts["timed_from_t"])
+                        for role, d in runs.items()
                         if kinds[role] != "edmd"], "atom_steps_per_second")
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
     units = speed_units(rows)
@@ -253,19 +281,28 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
     plot(stem, rows, events, facts)
 
 
+def speed_ups_by_repeat(rows: list[dict]) -> dict:
+    """Per configuration, each repeat's 2-rank rate over the same repeat's
+    1-rank rate, in repeat order. The repeats take turns, so a repeat's two
+    runs ran one after the other (workflow/scheduling.py), and a slow spell
+    of the machine, which can halve every rate of a round, falls on both
+    rather than on one."""
+    rate = {(r["configuration"], r["np"]): r["atom_steps_per_second_repeats"] for r in rows}
+    return {c: [two / one for one, two in zip(rate[(c, 1)], rate[(c, 2)])]
+            for c, n in rate if n == 1 and (c, 2) in rate}
+
+
 def speed_ups(rows: list[dict]) -> dict:
-    """Atom-steps/s on 2 ranks over 1 (medians of the repeats), per
-    configuration."""
-    rate = {(r["configuration"], r["np"]): r["atom_steps_per_second"] for r in rows}
-    return {c: rate[(c, 2)] / rate[(c, 1)] for c, n in rate if n == 1 and (c, 2) in rate}
+    """Atom-steps/s on 2 ranks over 1 per configuration: the median of its
+    repeats' ratios (speed_ups_by_repeat; of an even count, the lower of
+    the middle two)."""
+    return {c: sorted(ratios)[(len(ratios) - 1) // 2]
+            for c, ratios in speed_ups_by_repeat(rows).items()}
 
 
 def speed_up_ranges(rows: list[dict]) -> dict:
-    """The least and the greatest speed-up the repeats allow: the slowest
-    2-rank repeat over the fastest 1-rank one, and the other way round."""
-    span = {(r["configuration"], r["np"]): r["atom_steps_per_second_range"] for r in rows}
-    return {c: [span[(c, 2)][0] / span[(c, 1)][1], span[(c, 2)][1] / span[(c, 1)][0]]
-            for c, n in span if n == 1 and (c, 2) in span}
+    """The least and the greatest of a configuration's repeats' ratios."""
+    return {c: [min(ratios), max(ratios)] for c, ratios in speed_ups_by_repeat(rows).items()}
 
 
 def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
@@ -320,6 +357,10 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
     figio.save(fig, stem, {"cores": os.cpu_count(), **facts, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
                            "speed_up_1_to_2_ranks_range": speed_up_ranges(rows),
+                           "speed_up_1_to_2_ranks_by_repeat": speed_ups_by_repeat(rows),
+                           "speed_up_1_to_2_ranks_goal": {
+                               c: goal_verdict(r, facts["two_rank_goal"])
+                               for c, r in speed_ups_by_repeat(rows).items()},
                            "engines": figio.engines(rows + events), "runs": rows,
                            "event_driven": events})
 

@@ -5,7 +5,7 @@ and JSON, both atomically.
 
 The manifest (the workflow writes it: workflow/Snakefile) names the runs by
 role, {"root": RUNS, "runs": {role: "SCENE/NAME"}, "facts": {...},
-"summaries": {role: path}}; `cli` checks every run before the script
+"summaries": {role: path}, "settings": {KEY: VALUE} (a variant's)}; `cli` checks every run before the script
 computes anything: it has finished (done.json) and its params.json names
 the same scene and run as its directory (a directory copied over another is
 refused). The script's main(stem, runs, facts) gets {role: run directory}.
@@ -14,8 +14,9 @@ its runs, or figures/ not writable ends in one line that names it, never in
 a traceback.
 
 Every figure target T writes FIG/T.png and FIG/T.json: the numbers plotted,
-the parameters, and the engines with their versions (`engines`: {engine:
-version}); no timings or load averages (they would change the committed
+the parameters, the engines with their versions (`engines`: {engine:
+version}) and, for a variant FIG/T/VARIANT, the settings it was built with
+(`settings`: {KEY: VALUE}, as its name spells them); no timings or load averages (they would change the committed
 JSON on every rebuild: the benchmark, whose results they are, is the
 exception).
 """
@@ -39,9 +40,20 @@ def path_of(stem: str | Path, suffix: str) -> Path:
     return stem.with_name(stem.name + suffix)
 
 
+# the settings (make variables) of the variant figure being built, from its
+# manifest (read_manifest): save records them in its JSON, whose numbers
+# would otherwise not say which inputs they are of (a model option that
+# leaves the printed contact model as it is: lammps_pair); {} for a default
+# figure, whose JSON stays as it was
+variant_settings: dict[str, str] = {}
+
+
 def save(fig, stem: str | Path, data: dict) -> None:
-    """Save fig as STEM.png and data as STEM.json (write, then rename)."""
+    """Save fig as STEM.png and data as STEM.json (write, then rename),
+    with the variant's `settings` when it has any."""
     stem = Path(stem)
+    if variant_settings:
+        data = {**data, "settings": dict(variant_settings)}
     stem.parent.mkdir(parents=True, exist_ok=True)
     tmp_json = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
     tmp_png = stem.with_name(f".{stem.name}.png.tmp{os.getpid()}")
@@ -99,6 +111,8 @@ def read_manifest(argv: list[str]) -> tuple[str, dict[str, Path], dict]:
     if not runs:
         raise DataError("the manifest names no run")
     facts = dict(manifest.get("facts", {}))
+    variant_settings.clear()
+    variant_settings.update(manifest.get("settings", {}))
     if "summaries" in manifest:
         facts["summaries"] = {role: Path(p) for role, p in manifest["summaries"].items()}
     return argv[0], runs, facts

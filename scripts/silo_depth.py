@@ -43,19 +43,16 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         h = np.array([p["head"] for p in pts])
         v0 = np.array([p["v0"] for p in pts])
         ve = np.array([p["v0_err"] for p in pts])
-        fit = np.polyfit(np.sqrt(h), v0, 1, w=1 / np.maximum(ve, 1e-9), cov=True) \
-            if len(h) >= 3 else None
-        slope = float(fit[0][0]) if fit else float("nan")
-        slope_err = float(np.sqrt(fit[1][0, 0])) if fit else float("nan")
+        dep = silo.head_dependence(h, v0, ve, g)
+        slope, slope_err = dep["slope_v0_vs_sqrt_h"], dep["slope_err"]
         colour = f"C{k}"
         ax_v.errorbar(np.sqrt(h), v0, yerr=ve, marker="o", color=colour, capsize=2,
                       label=f"mu = {mu:g}: slope {slope:.2f} +- {slope_err:.2f} "
-                            f"= {slope / np.sqrt(2 * g):.2f} of Torricelli")
+                            f"= {dep['slope_over_torricelli']:.2f} of Torricelli")
         ax_w.errorbar(h, [p["W"] for p in pts], yerr=[p["W_err"] for p in pts],
                       marker="o", color=colour, capsize=2, label=f"mu = {mu:g}")
-        data["series"][f"{mu:g}"] = {"points": pts, "slope_v0_vs_sqrt_h": slope,
-                                     "slope_err": slope_err,
-                                     "slope_over_torricelli": slope / np.sqrt(2 * g)}
+        data["series"][f"{mu:g}"] = {"points": pts, **{k: v for k, v in dep.items()
+                                                       if k != "torricelli_slope"}}
     x = np.linspace(0, np.sqrt(max(p["head"] for ps in series.values() for p in ps)), 20)
     ax_v.plot(x, np.sqrt(2 * g) * x, "k--", lw=1, label="fluid: sqrt(2 g h)")
     ax_v.set_xlabel("sqrt(head h / L)")

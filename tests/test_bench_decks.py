@@ -69,7 +69,7 @@ def test_chute_keeps_every_sphere(run_scene):
     again = trajectory.read_printed(rundir, "CHUTE RESULT")
     assert again["atoms"] == 32000 and again["flowing"] == result["flowing"]
     assert [a for _, _, a in cost.loop_lines(rundir)] == [32000, 32000]
-    row = bench.measure(rundir, "chute")
+    row = bench.measure(rundir, "chute", {})
     assert (row["steps"], row["atoms"], row["np"]) == (steps, 32000, 1)
     assert row["neighbours_per_atom"] > 0
     # the timing table's sections (Other has no min or max column) add up
@@ -196,6 +196,34 @@ def test_slowest_rank_over_the_mean(tmp_path):
     (tmp_path / "screen.log").write_text(_table(0.5, 1.0, 1.5) + _table(1.5, 2.0, 2.5))
     spread = bench.slowest_rank(tmp_path)
     assert spread["Pair"] == pytest.approx(4.0 / 3.0) and spread["Comm"] == pytest.approx(5 / 3)
-    assert bench.slowest_rank(tmp_path, last_only=True)["Pair"] == pytest.approx(2.5 / 2.0)
+    assert bench.slowest_rank(tmp_path, first=-1)["Pair"] == pytest.approx(2.5 / 2.0)
+    assert bench.breakdown(tmp_path, first=1)["Pair"] == pytest.approx(2.0)
     (tmp_path / "screen.log").write_text(_table(1.0, 1.0, 1.0).replace("2 procs", "1 procs"))
     assert bench.slowest_rank(tmp_path) is None
+
+
+def test_the_silo_is_timed_from_its_flowing_part(tmp_path):
+    """A scene of timed_from_t is timed from the run command that starts
+    at that time of its t_run: four run commands of 100 steps over
+    t_run = 0.4, timed from 0.2, leave the last two (their rate and their
+    tables); a scene not listed keeps every run command."""
+    loops = [(4.0, 100), (4.0, 100), (1.0, 100), (1.0, 100)]
+    (tmp_path / "screen.log").write_text("".join(
+        _table(s / 2, s / 2, s / 2).replace("Loop time of 1.0", f"Loop time of {s}")
+        .replace("100 steps", f"{n} steps").replace("2 procs", "1 procs") for s, n in loops))
+    params = {"scene": "silo", "values": {"t_run": "0.4"}, "dir": tmp_path}
+    assert bench.timed_from(params, {"silo": 0.2}) == 2
+    assert bench.timed_from({**params, "scene": "hopper"}, {"silo": 0.2}) == 0
+    assert bench.timed_from({**params, "scene": "chute"}, {}) == -1
+    assert bench.breakdown(tmp_path, first=2)["Pair"] == pytest.approx(1.0)
+
+
+def test_speed_ups_pair_each_repeat_with_its_own_one_rank_run():
+    """A slow round halves both runs of its repeat: its ratio stays, where
+    the slowest 2-rank run over the fastest 1-rank one would not."""
+    rows = [{"configuration": "silo", "np": 1, "atom_steps_per_second_repeats": [2.0, 1.0, 2.2]},
+            {"configuration": "silo", "np": 2, "atom_steps_per_second_repeats": [3.6, 1.8, 4.4]},
+            {"configuration": "hopper", "np": 1, "atom_steps_per_second_repeats": [1.0]}]
+    assert bench.speed_ups_by_repeat(rows) == {"silo": pytest.approx([1.8, 1.8, 2.0])}
+    assert bench.speed_ups(rows) == {"silo": pytest.approx(1.8)}
+    assert bench.speed_up_ranges(rows) == {"silo": pytest.approx([1.8, 2.0])}

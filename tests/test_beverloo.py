@@ -465,3 +465,26 @@ def test_rate_ratios_take_the_larger_baseline_error_and_resolve_at_95_percent():
     assert r7["ratio_err"] == pytest.approx(1.04 * np.hypot(3 / 104, 4 / 100))
     assert not r7["resolved_from_1"]          # 0.04 against 1.96 * 0.052
     assert r14["resolved_from_1"] and r14["ratio"] == pytest.approx(1.2)
+
+
+def test_head_dependence_of_the_exit_velocity():
+    """A fluid's v0 = sqrt(2 g h) is fitted as Torricelli's slope, and
+    resolved; a v0 that scatters about a constant (a granular silo's) has
+    a slope whose 95% interval holds 0, and its heads' spread is v0's
+    standard deviation over its mean and over the error bars."""
+    g, h = 40.0, np.array([0.5, 1.0, 2.0, 4.0])
+    fluid = beverloo.head_dependence(h, np.sqrt(2 * g * h) * (1 + 1e-3 * np.array([1, -1, 1, -1])),
+                                     np.full(4, 0.01), g)
+    assert fluid["slope_over_torricelli"] == pytest.approx(1.0, abs=3e-3)
+    assert fluid["slope_resolved"] and fluid["slope_dof"] == 2
+    lo, hi = fluid["slope_interval"]
+    assert lo < fluid["slope_v0_vs_sqrt_h"] < hi and lo > 0
+    v0 = np.array([4.5, 4.9, 4.6, 4.8])
+    flat = beverloo.head_dependence(h, v0, np.array([0.02, 0.04, 0.03, 0.04]), g)
+    assert not flat["slope_resolved"]
+    assert flat["slope_interval"][0] < 0 < flat["slope_interval"][1]
+    sd = np.std(v0, ddof=1)
+    assert flat["v0_spread"]["over_mean"] == pytest.approx(sd / v0.mean())
+    assert flat["v0_spread"]["over_error_bars"] == pytest.approx([sd / 0.04, sd / 0.02])
+    two = beverloo.head_dependence(h[:2], v0[:2], np.full(2, 0.02), g)
+    assert np.isnan(two["slope_v0_vs_sqrt_h"]) and not two["slope_resolved"]

@@ -65,3 +65,6 @@ def test_the_papers_count_of_collisions_belongs_to_its_regimes_alone(omega, A_D,
     (fig 7's caption); a vibrated bed at another omega or amplitude (make
     fig7 OMEGA=50) has none to be read at."""
     assert fidelity.paper_collisions({"omega": omega, "A_D": A_D}) == count
+    if count is None:
+        with pytest.raises(KeyError, match="no vibrated regime"):
+            fidelity.regime_key({"omega": omega, "A_D": A_D})

@@ -53,6 +53,7 @@ def test_a_variant_with_a_decimal_is_built_end_to_end(tmp_path):
     data = json.loads(Path(f"{stem}.json").read_text())
     assert [h["a_over_D"] for h in data["holes"]] == [8, 15]
     assert data["parameters"]["D"] == 0.02
+    assert data["settings"] == {"D": "0.02", "holes": "8 15", "side": "20"}
     assert Path(f"{stem}.png").stat().st_size > 10000
 
 
@@ -70,6 +71,29 @@ def test_a_figure_gets_its_runs_by_role_and_checks_each(tmp_path):
     (rundir / "done.json").write_text("{}")
     stem, runs, facts = figio.read_manifest(["x", "--manifest", manifest])
     assert runs == {"hole/7": rundir}
+
+
+def test_a_variant_figure_records_its_settings_and_a_default_none(tmp_path):
+    """The settings a variant's manifest carries go into its JSON beside
+    its numbers; a default figure built after it in the same process has
+    none."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from scripts import figio
+    run = schema.Run.make("hopper", {"a": 7})
+    rundir = run.path(tmp_path)
+    rundir.mkdir(parents=True)
+    (rundir / "params.json").write_text(json.dumps(run.params()))
+    (rundir / "done.json").write_text("{}")
+    made = {}
+    for name, extra in (("variant", {"settings": {"holes": "7", "e": "0.9"}}), ("default", {})):
+        manifest = json.dumps({"root": str(tmp_path), "runs": {"hole/7": "hopper/a~7"}, **extra})
+        figio.read_manifest(["x", "--manifest", manifest])
+        figio.save(plt.figure(), tmp_path / name, {"W": 1.0})
+        made[name] = json.loads((tmp_path / f"{name}.json").read_text())
+    assert made["variant"] == {"W": 1.0, "settings": {"holes": "7", "e": "0.9"}}
+    assert made["default"] == {"W": 1.0}
 
 
 # ---- 4: one precedence rule -----------------------------------------------------

@@ -18,7 +18,15 @@ from workflow.plans import fig7, models
 RANKS = (1, 2)
 # the exit loops and the settling and vibrated beds' parts of a run print
 # their timing tables (loop_timing): the profile of a scene below the goal
-SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.05, "loop_timing": 1}
+SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.15, "loop_timing": 1}
+# the silo is timed from SILO_TIMED_FROM_T on, once its bed has come down
+# from the lattice it starts on. Until then its upper part falls freely and
+# costs little (measured on 1 rank: 5.5e7 atom-steps/s over the first
+# 0.025 T, 2e7 from 0.1 T on and within 10% of it to 0.3 T; on 2 ranks the
+# start's Pair time differed 2.2-fold between the ranks), so that a bench
+# of the collapse alone timed neither a make beverloo run, which flows for
+# most of its t_run (workflow/plans/beverloo.py), nor its split over ranks
+SILO_TIMED_FROM_T = 0.1
 CHUTE_STATE = {"bed.settle_steps": 100000, "bed.steps": 100, "bed.np": 2}
 CHUTE = {"settle_steps": 200, "steps": 1000}
 LJ = {"steps": 500}
@@ -57,6 +65,9 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("settle", "edmd settling, the paper's rule", {"engine": "edmd"}, (1,)),
 )
 EDMD_GOAL_EVENTS_PER_SECOND = 1e6
+# issue 25's goal for the runs that spread over ranks (the silo, the chute):
+# at least this speed-up from 1 to 2 ranks
+TWO_RANK_GOAL = 1.8
 
 
 # timed runs per configuration (REPEATS=...): one run's rate moves by up to
@@ -78,7 +89,9 @@ def plan(settings: dict) -> list[Plan]:
 
 def facts(settings: dict) -> dict:
     return {"silo": SILO, "chute": CHUTE, "chute_state": CHUTE_STATE, "lj": LJ,
-            "edmd_goal_events_per_second": EDMD_GOAL_EVENTS_PER_SECOND}
+            "timed_from_t": {"silo": SILO_TIMED_FROM_T},
+            "edmd_goal_events_per_second": EDMD_GOAL_EVENTS_PER_SECOND,
+            "two_rank_goal": TWO_RANK_GOAL}
 
 
 FIGURE = Figure("bench", "bench", plan, script="scripts.bench", facts=facts,
