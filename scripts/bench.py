@@ -10,7 +10,8 @@ silo at the size of `make beverloo`, LAMMPS's bench/in.chute from a flowing
 state, bench/in.lj (the machine's calibration), and the event-driven
 engine (edmd) on 900 disks, in events per second.
 The figure: atom-steps per second from the engines' own "Loop time" lines
-(start-up left out; for the chute only its timed run), each scene as a
+(start-up left out; for the chute and lj only their timed run, for the silo
+its flowing part: timed_from), each scene as a
 ratio to the chute of the same bench, the chute and lj as ratios to their
 published logs (PUBLISHED), with the neighbours per atom beside the
 published ones, and the speed-up from 1 to 2 ranks with the timing
@@ -114,10 +115,16 @@ def timed_from(params: dict, timed_from_t: dict) -> int:
     and lj's timed run alone (their last); a scene in `timed_from_t`
     (scene: T) from the run command that starts at T of its t_run
     (workflow/plans/bench.py: the silo once its bed has come down from
-    its lattice); every other from the first."""
+    its lattice); every other from the first. A run resumed from a
+    checkpoint is refused for the latter: its screen.log starts at the
+    checkpoint, so its steps are not those of its t_run."""
     if params["scene"] in ("chute", "bench_lj"):
         return -1
     if params["scene"] in timed_from_t:
+        if "resumed_from" in trajectory.read_run(params["dir"]):
+            raise cost.DataError(f"{params['dir']}: resumed from a checkpoint, so its "
+                                 "output holds only its last part: rerun the benchmark "
+                                 "(make bench reruns every run)")
         t_run = float(params["values"]["t_run"])
         return cost.first_run_from([n for _, n, _ in cost.loop_lines(params["dir"])],
                                    timed_from_t[params["scene"]] / t_run)
@@ -129,10 +136,10 @@ def measure(rundir: Path, label: str, timed_from_t: dict) -> dict:
     params = trajectory.read_json(Path(rundir) / "params.json")
     first = timed_from({**params, "dir": rundir}, timed_from_t)
     loops = cost.loop_lines(rundir)[first:]
-    if not loops:
-        raise cost.DataError(f"{rundir}: no run command past its untimed start")
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
+    if not steps:
+        raise cost.DataError(f"{rundir}: no step past its untimed start")
     atom_steps = sum(n * a for _, n, a in loops)
     return {"configuration": f"{params['scene']}/{label}",
             "label": label,
@@ -283,10 +290,11 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
 
 def speed_ups_by_repeat(rows: list[dict]) -> dict:
     """Per configuration, each repeat's 2-rank rate over the same repeat's
-    1-rank rate, in repeat order. The repeats take turns, so a repeat's two
-    runs ran one after the other (workflow/scheduling.py), and a slow spell
-    of the machine, which can halve every rate of a round, falls on both
-    rather than on one."""
+    1-rank rate, in repeat order. The repeats take turns (workflow/
+    scheduling.py: every run of repeat k before any of k + 1), so a
+    repeat's two runs ran in the same round, and a slow spell of the
+    machine that spans a round (one halved every rate of this machine's
+    second round) falls on both rather than on one."""
     rate = {(r["configuration"], r["np"]): r["atom_steps_per_second_repeats"] for r in rows}
     return {c: [two / one for one, two in zip(rate[(c, 1)], rate[(c, 2)])]
             for c, n in rate if n == 1 and (c, 2) in rate}
@@ -360,7 +368,8 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
                            "speed_up_1_to_2_ranks_by_repeat": speed_ups_by_repeat(rows),
                            "speed_up_1_to_2_ranks_goal": {
                                c: goal_verdict(r, facts["two_rank_goal"])
-                               for c, r in speed_ups_by_repeat(rows).items()},
+                               for c, r in speed_ups_by_repeat(rows).items()
+                               if c.split("/")[0] in facts["two_rank_goal_scenes"]},
                            "engines": figio.engines(rows + events), "runs": rows,
                            "event_driven": events})
 

@@ -95,6 +95,7 @@ def check_run(rundir: Path, expected: str) -> None:
 
 def read_manifest(argv: list[str]) -> tuple[str, dict[str, Path], dict]:
     """(stem, {role: run directory}, facts) of a figure's command line."""
+    variant_settings.clear()        # until this manifest's are read
     if len(argv) != 3 or argv[1] != "--manifest":
         raise DataError("usage: python -m scripts.NAME STEM --manifest JSON "
                         "(make builds the figures: make NAME)")
@@ -111,7 +112,6 @@ def read_manifest(argv: list[str]) -> tuple[str, dict[str, Path], dict]:
     if not runs:
         raise DataError("the manifest names no run")
     facts = dict(manifest.get("facts", {}))
-    variant_settings.clear()
     variant_settings.update(manifest.get("settings", {}))
     if "summaries" in manifest:
         facts["summaries"] = {role: Path(p) for role, p in manifest["summaries"].items()}

@@ -11,6 +11,7 @@ never for speed.
   own, taking turns; the bench reports each configuration's median repeat
   and judges the goal on all of them.
 """
+import json
 import math
 import re
 
@@ -18,6 +19,7 @@ import numpy as np
 import pytest
 
 from analysis import collision, contact, cost, trajectory
+from analysis.trajectory import DataError
 from workflow import figures, schema
 from scripts import bench
 
@@ -211,11 +213,18 @@ def test_the_silo_is_timed_from_its_flowing_part(tmp_path):
     (tmp_path / "screen.log").write_text("".join(
         _table(s / 2, s / 2, s / 2).replace("Loop time of 1.0", f"Loop time of {s}")
         .replace("100 steps", f"{n} steps").replace("2 procs", "1 procs") for s, n in loops))
+    (tmp_path / "done.json").write_text(json.dumps({"engine": "lammps", "np": 1}))
     params = {"scene": "silo", "values": {"t_run": "0.4"}, "dir": tmp_path}
     assert bench.timed_from(params, {"silo": 0.2}) == 2
     assert bench.timed_from({**params, "scene": "hopper"}, {"silo": 0.2}) == 0
     assert bench.timed_from({**params, "scene": "chute"}, {}) == -1
     assert bench.breakdown(tmp_path, first=2)["Pair"] == pytest.approx(1.0)
+    # a resumed run's output starts at its checkpoint: its steps are not
+    # those of its t_run, and it is refused rather than timed from elsewhere
+    (tmp_path / "done.json").write_text(json.dumps(
+        {"engine": "lammps", "np": 1, "resumed_from": {"step": 100, "t": 0.1}}))
+    with pytest.raises(DataError, match="resumed from a checkpoint"):
+        bench.timed_from(params, {"silo": 0.2})
 
 
 def test_speed_ups_pair_each_repeat_with_its_own_one_rank_run():

@@ -9,7 +9,7 @@ it); the vibrated bed on both floors at fig 7's omega = 3000;
 the constant-head silo at the size of `make beverloo`; LAMMPS's
 bench/in.chute from a flowing state made once by the deck's own start
 (CHUTE_STATE; not remade), and bench/in.lj (the machine's calibration). One
-rank each, and the settling run, the silo and the chute on two; the
+rank each, and the settling run, the silo, the chute and lj on two; the
 event-driven engine on 900 disks, dense and dilute, in events/s. Every
 setting, NP too, leaves the benchmark alone."""
 from workflow.figures import ALL_PINNED, Figure, Plan
@@ -21,7 +21,7 @@ RANKS = (1, 2)
 SILO = {"N": 20000, "width": 80, "a": 10, "t_run": 0.15, "loop_timing": 1}
 # the silo is timed from SILO_TIMED_FROM_T on, once its bed has come down
 # from the lattice it starts on. Until then its upper part falls freely and
-# costs little (measured on 1 rank: 5.5e7 atom-steps/s over the first
+# costs little (measured by hand on 1 rank: 5.5e7 atom-steps/s over the first
 # 0.025 T, 2e7 from 0.1 T on and within 10% of it to 0.3 T; on 2 ranks the
 # start's Pair time differed 2.2-fold between the ranks), so that a bench
 # of the collapse alone timed neither a make beverloo run, which flows for
@@ -65,9 +65,11 @@ CONFIGURATIONS = (   # (scene, label, inputs, ranks)
     ("settle", "edmd settling, the paper's rule", {"engine": "edmd"}, (1,)),
 )
 EDMD_GOAL_EVENTS_PER_SECOND = 1e6
-# issue 25's goal for the runs that spread over ranks (the silo, the chute):
-# at least this speed-up from 1 to 2 ranks
+# issue 25's goal for the runs that spread over ranks: at least this
+# speed-up from 1 to 2 ranks for these scenes (the 900-disk settling run is
+# benched on 2 ranks to show why the paper's scenes run on one)
 TWO_RANK_GOAL = 1.8
+TWO_RANK_GOAL_SCENES = ("silo", "chute")
 
 
 # timed runs per configuration (REPEATS=...): one run's rate moves by up to
@@ -91,7 +93,7 @@ def facts(settings: dict) -> dict:
     return {"silo": SILO, "chute": CHUTE, "chute_state": CHUTE_STATE, "lj": LJ,
             "timed_from_t": {"silo": SILO_TIMED_FROM_T},
             "edmd_goal_events_per_second": EDMD_GOAL_EVENTS_PER_SECOND,
-            "two_rank_goal": TWO_RANK_GOAL}
+            "two_rank_goal": TWO_RANK_GOAL, "two_rank_goal_scenes": TWO_RANK_GOAL_SCENES}
 
 
 FIGURE = Figure("bench", "bench", plan, script="scripts.bench", facts=facts,
