@@ -290,11 +290,12 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
 
 def speed_ups_by_repeat(rows: list[dict]) -> dict:
     """Per configuration, each repeat's 2-rank rate over the same repeat's
-    1-rank rate, in repeat order. The repeats take turns (workflow/
-    scheduling.py: every run of repeat k before any of k + 1), so a
-    repeat's two runs ran in the same round, and a slow spell of the
-    machine that spans a round (one halved every rate of this machine's
-    second round) falls on both rather than on one."""
+    1-rank rate, in repeat order. The repeats take turns, and a repeat's
+    two runs share their priority (workflow/scheduling.py: every run of
+    repeat k before any of k + 1, and rank_pair_offset), so that they run
+    one after the other unless a run of a higher priority became ready
+    between them: a slow spell of the machine (one halved every rate of a
+    round of this machine's bench) falls on both rather than on one."""
     rate = {(r["configuration"], r["np"]): r["atom_steps_per_second_repeats"] for r in rows}
     return {c: [two / one for one, two in zip(rate[(c, 1)], rate[(c, 2)])]
             for c, n in rate if n == 1 and (c, 2) in rate}

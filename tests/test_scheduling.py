@@ -1,6 +1,8 @@
 """The order of ready jobs (workflow/scheduling.py): longest chain first."""
 import json
 
+import pytest
+
 from workflow import scheduling
 
 BED = "settle/D~0.025"
@@ -17,8 +19,8 @@ def record(tmp_path, runs, figures=None):
 
 def test_a_bed_waits_for_its_longest_discharge(tmp_path):
     path = record(tmp_path, {BED: 10.0, LONG: 40.0, SHORT: 20.0, "fluid/default": 45.0})
-    assert scheduling.run_priority("settle", "D~0.025", path) == 50.0
-    assert scheduling.run_priority("hopper", "a~7", path) == 20.0
+    assert scheduling.run_priority("settle", "D~0.025", path) == pytest.approx(50.0, abs=0.01)
+    assert scheduling.run_priority("hopper", "a~7", path) == pytest.approx(20.0, abs=0.01)
     # the bed goes before a longer job that nothing waits for
     assert scheduling.run_priority("settle", "D~0.025", path) > \
         scheduling.run_priority("fluid", "default", path)
@@ -26,23 +28,23 @@ def test_a_bed_waits_for_its_longest_discharge(tmp_path):
 
 def test_an_unrecorded_run_gets_its_scenes_median(tmp_path):
     path = record(tmp_path, {LONG: 40.0, SHORT: 20.0, "hopper/a~5": 6.0})
-    assert scheduling.run_priority("hopper", "a~9", path) == 20.0
-    assert scheduling.run_priority("vibrate", "default", path) == 0.0
+    assert scheduling.run_priority("hopper", "a~9", path) == pytest.approx(20.0, abs=0.01)
+    assert scheduling.run_priority("vibrate", "default", path) == pytest.approx(0.0, abs=0.01)
 
 
 def test_a_name_the_schema_no_longer_parses_keeps_its_own_seconds(tmp_path):
     path = record(tmp_path, {BED: 10.0, "hopper/no_such_input~1": 99.0})
-    assert scheduling.run_priority("settle", "D~0.025", path) == 10.0
-    assert scheduling.run_priority("hopper", "no_such_input~1", path) == 99.0
+    assert scheduling.run_priority("settle", "D~0.025", path) == pytest.approx(10.0, abs=0.01)
+    assert scheduling.run_priority("hopper", "no_such_input~1", path) == pytest.approx(99.0, abs=0.01)
 
 
 def test_no_record_orders_nothing(tmp_path):
     missing = tmp_path / "none.json"
-    assert scheduling.run_priority("settle", "default", missing) == 0.0
+    assert scheduling.run_priority("settle", "default", missing) == pytest.approx(0.0, abs=0.01)
     assert scheduling.figure_priority("fig6", missing) == 0.0
     broken = tmp_path / "broken.json"
     broken.write_text("{")
-    assert scheduling.run_priority("settle", "default", broken) == 0.0
+    assert scheduling.run_priority("settle", "default", broken) == pytest.approx(0.0, abs=0.01)
 
 
 def test_figures_take_their_scripts_seconds(tmp_path):
@@ -54,7 +56,7 @@ def test_figures_take_their_scripts_seconds(tmp_path):
 def test_a_new_bed_ranks_with_the_recorded_beds_chains(tmp_path):
     path = record(tmp_path, {BED: 10.0, LONG: 40.0, SHORT: 20.0})
     # the settle scene's one recorded chain: 10 + 40
-    assert scheduling.run_priority("settle", "D~0.03", path) == 50.0
+    assert scheduling.run_priority("settle", "D~0.03", path) == pytest.approx(50.0, abs=0.01)
 
 
 def test_a_malformed_record_orders_nothing(tmp_path):
@@ -64,7 +66,7 @@ def test_a_malformed_record_orders_nothing(tmp_path):
         path.write_text(text)
         scheduling.recorded.cache_clear()
         scheduling._chains.cache_clear()
-        assert scheduling.run_priority("settle", "default", path) == 0.0
+        assert scheduling.run_priority("settle", "default", path) == pytest.approx(0.0, abs=0.01)
 
 
 def test_a_failed_tier_orders_nothing(tmp_path):
@@ -73,7 +75,7 @@ def test_a_failed_tier_orders_nothing(tmp_path):
     path = tmp_path / "bench_tiers.json"
     path.write_text(json.dumps({"tiers": [{"tier": "figures", "exit_status": 1, "profile": {
         "job_seconds_by_run": {SHORT: 19.0}, "figure_seconds": {"fig4": 4.0}}}]}))
-    assert scheduling.run_priority("hopper", "a~7", path) == 0.0
+    assert scheduling.run_priority("hopper", "a~7", path) == pytest.approx(0.0, abs=0.01)
     assert scheduling.figure_priority("fig4", path) == 0.0
 
 
@@ -102,7 +104,8 @@ def test_the_repeats_of_timed_runs_take_turns(tmp_path):
     third = [scheduling.run_priority("hopper", "a~7_repeat~3", path)]
     assert min(first) > max(second) and min(second) > max(third)
     assert scheduling.run_priority("vibrate", "default", path) \
-        - scheduling.run_priority("vibrate", "repeat~2", path) == scheduling.REPEAT_STEP
+        - scheduling.run_priority("vibrate", "repeat~2", path) == pytest.approx(
+            scheduling.REPEAT_STEP, abs=1e-6)
 
 
 def test_a_later_tier_is_timed_alone_only_on_the_earlier_tiers_build(tmp_path):
@@ -136,3 +139,16 @@ def test_a_later_tier_is_timed_alone_only_on_the_earlier_tiers_build(tmp_path):
     assert "order" in bench_tiers.root_refusal(tmp_path, ["studies", "figures"])
     assert "order" in bench_tiers.root_refusal(tmp_path, ["figures", "figures"])
     assert "unknown tier" in bench_tiers.root_refusal(tmp_path, ["paper"])
+
+
+def test_a_configurations_1_and_2_rank_runs_run_one_after_the_other(tmp_path):
+    """Runs that differ in np alone share their priority, tie-break
+    included, and unrecorded runs of other configurations of the scene's
+    median break their tie otherwise: make bench's 1- and 2-rank runs of a
+    configuration go one after the other; the tie-break stays below 0.01 s."""
+    path = record(tmp_path, {"silo/N~5000": 30.0})
+    one = scheduling.run_priority("silo", "loop_timing~1_t_run~0.15", path)
+    two = scheduling.run_priority("silo", "loop_timing~1_np~2_t_run~0.15", path)
+    other = scheduling.run_priority("silo", "engine~liggghts_loop_timing~1_t_run~0.15", path)
+    assert one == two and one != other
+    assert 30.0 <= min(one, other) and max(one, other) < 30.01

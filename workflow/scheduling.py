@@ -15,8 +15,9 @@ The seconds are those the last `make bench-tiers` measured for each job
 this project's own runs, not of this machine, so only their order matters.
 A run it does not hold (another variant, a new scene) gets the median of
 its scene's recorded runs, a figure the seconds its script took there, and
-anything else 0: then Snakemake's own order decides, as without this
-module. The chains are those of the recorded builds, not of the build at
+anything else 0; runs that tie are then ordered by a tie-break below
+0.01 s that keeps a configuration's 1- and 2-rank runs together
+(rank_pair_offset). The chains are those of the recorded builds, not of the build at
 hand: a bed is ranked by the longest discharge ever recorded from it, and
 a chain ends at its last run (the figure scripts after it, seconds each,
 are left out).
@@ -25,6 +26,7 @@ from __future__ import annotations
 
 import json
 import statistics
+import zlib
 from functools import lru_cache
 from pathlib import Path
 
@@ -101,10 +103,29 @@ def run_priority(scene: str, name: str, path: Path = RECORD) -> float:
     """The priority of the run SCENE/NAME: the seconds of its longest chain
     (recorded), else the median chain of its scene's recorded runs (a new
     bed waits for discharges like the recorded beds), else 0; REPEAT_STEP
-    less for each earlier repeat of it."""
+    less for each earlier repeat of it; plus its rank_pair_offset."""
     chains, medians = _chains(path)
     seconds = round(chains.get(f"{scene}/{name}", medians.get(scene, 0.0)), 2)
-    return seconds - REPEAT_STEP * (repeat_of(name) - 1)
+    return round(seconds - REPEAT_STEP * (repeat_of(name) - 1)
+                 + rank_pair_offset(scene, name), 5)
+
+
+def rank_pair_offset(scene: str, name: str) -> float:
+    """A tie-break below 0.01 s, the same for runs that differ in their
+    ranks (np) or their repeat alone and, as a rule, another for any other: make bench's
+    1- and 2-rank runs of a configuration, alike in their recorded seconds
+    (none recorded: the scene's median), then run one after the other,
+    where other configurations of that median went between them, so that
+    their ratio (scripts/bench.py speed_ups_by_repeat) is of one spell of
+    the machine. 0 for a name the schema does not parse."""
+    try:
+        fields = schema.parse_name(name)
+    except schema.ParameterError:
+        return 0.0
+    fields.pop("np", None)
+    fields.pop("repeat", None)      # the repeats are kept apart by REPEAT_STEP
+    key = f"{scene}/" + "_".join(f"{k}~{v}" for k, v in sorted(fields.items()))
+    return (zlib.crc32(key.encode()) % 1000) * 1e-5
 
 
 def repeat_of(name: str) -> int:
