@@ -587,3 +587,35 @@ def head_dependence(head, v0, v0_err, g: float, level: float = 0.95) -> dict:
                         "over_error_bars": [sd / float(e.max()), sd / float(e.min())]
                         if n >= 2 else [float("nan")] * 2}
     return out
+
+
+def paired_differences(baseline: list[dict], control: list[dict], tolerance: float,
+                       quantities=("v0", "W"), level: float = 0.95) -> dict:
+    """Two models' silos run alike, one run a head (silo_depth points,
+    matched by N): per head the control's relative difference from the
+    baseline in each quantity (v0 [L/T], W [disks/T]); per quantity their
+    mean and its `level` interval over the heads (Student's t, the heads
+    taken as alike: their own scatter, not the runs' error bars, which
+    can understate it), whether the interval excludes 0 (`resolved`) and
+    whether it still does with every quantity tested at once (Bonferroni:
+    1 - (1 - level) / quantities each, `jointly_resolved`); and `within`:
+    every interval inside +-tolerance (the two are then the same model at
+    that tolerance). Relative differences are fractions."""
+    from .results import mean_interval
+    by_n = {p["N"]: p for p in control}
+    rows = [{"N": a["N"], **{q: by_n[a["N"]][q] / a[q] - 1.0 for q in quantities}}
+            for a in baseline if a["N"] in by_n]
+    joint = 1.0 - (1.0 - level) / len(quantities)
+    out = {"rows": rows, "level": level, "joint_level": joint, "tolerance": tolerance,
+           "resolved": [], "jointly_resolved": []}
+    for q in quantities:
+        values = [r[q] for r in rows]
+        m, m_joint = mean_interval(values, level), mean_interval(values, joint)
+        out[q] = m
+        if m["interval"][0] > 0 or m["interval"][1] < 0:
+            out["resolved"].append(q)
+        if m_joint["interval"][0] > 0 or m_joint["interval"][1] < 0:
+            out["jointly_resolved"].append(q)
+    out["within"] = all(-tolerance < out[q]["interval"][0] and out[q]["interval"][1] < tolerance
+                        for q in quantities)
+    return out

@@ -488,3 +488,23 @@ def test_head_dependence_of_the_exit_velocity():
     assert flat["v0_spread"]["over_error_bars"] == pytest.approx([sd / 0.04, sd / 0.02])
     two = beverloo.head_dependence(h[:2], v0[:2], np.full(2, 0.02), g)
     assert np.isnan(two["slope_v0_vs_sqrt_h"]) and not two["slope_resolved"]
+
+
+def test_paired_differences_judge_two_models_by_the_heads_own_scatter():
+    """The control is 3% faster at every head, give or take 0.5%: resolved
+    at 95% and Bonferroni's 97.5%, and not within a 1% tolerance; one equal
+    to the baseline within 0.1% is within it and resolves nothing. Heads
+    are matched by N (a head the control lacks is left out)."""
+    base = [{"N": n, "v0": 4.0, "W": 900.0} for n in (2500, 5000, 10000, 20000, 40000)]
+    faster = [{"N": n, "v0": 4.0 * (1.03 + d), "W": 900.0 * (1.03 - d)}
+              for n, d in zip((2500, 5000, 10000, 20000), (0.005, -0.005, 0.004, -0.004))]
+    pd = beverloo.paired_differences(base, faster, tolerance=0.01)
+    assert [r["N"] for r in pd["rows"]] == [2500, 5000, 10000, 20000]
+    assert pd["rows"][0]["v0"] == pytest.approx(0.035)
+    assert pd["v0"]["mean"] == pytest.approx(0.03) and pd["v0"]["n"] == 4
+    assert pd["resolved"] == ["v0", "W"] == pd["jointly_resolved"]
+    assert pd["joint_level"] == pytest.approx(0.975) and not pd["within"]
+    alike = [{"N": p["N"], "v0": p["v0"] * (1 + 1e-3 * s), "W": p["W"] * (1 - 1e-3 * s)}
+             for p, s in zip(base, (1, -1, 1, -1))]
+    pd = beverloo.paired_differences(base, alike, tolerance=0.01)
+    assert pd["within"] and pd["resolved"] == [] == pd["jointly_resolved"]
