@@ -188,7 +188,8 @@ def median_runs(rows: list[dict], rate: str) -> list[dict]:
     """One row per configuration and rank count: its median repeat by
     `rate` (of an even count, the slower of the middle two), with every
     repeat's rate in repeat order (`rate`_repeats), their least and
-    greatest (`rate`_range) and their count (repeats)."""
+    greatest (`rate`_range), their count (repeats), and their runs and
+    repeat numbers in the same order (repeat_runs, repeat_numbers)."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault((r["configuration"], r["np"]), []).append(r)
@@ -198,7 +199,8 @@ def median_runs(rows: list[dict], rate: str) -> list[dict]:
         rates = [r[rate] for r in group]
         out.append({**ranked[(len(ranked) - 1) // 2], "repeats": len(group),
                     f"{rate}_repeats": rates, f"{rate}_range": [min(rates), max(rates)],
-                    "repeat_runs": [r["run"] for r in group]})
+                    "repeat_runs": [r["run"] for r in group],
+                    "repeat_numbers": [r.get("repeat") for r in group]})
     return out
 
 
@@ -218,10 +220,12 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     kinds = {role: trajectory.read_json(Path(d) / "params.json")["engine"]
              for role, d in runs.items()}
     # roles: LABEL/NP/REPEAT (workflow/plans/bench.py)
-    events = median_runs([measure_events(d, role.rsplit("/", 2)[0])
+    events = median_runs([{**measure_events(d, role.rsplit("/", 2)[0]),
+                           "repeat": int(role.rsplit("/", 1)[1])}
                           for role, d in runs.items() if kinds[role] == "edmd"],
                          "events_per_second")
-    rows = median_runs([measure(d, role.rsplit("/", 2)[0], facts["timed_from_t"])
+    rows = median_runs([{**measure(d, role.rsplit("/", 2)[0], facts["timed_from_t"]),
+                         "repeat": int(role.rsplit("/", 1)[1])}
                         for role, d in runs.items()
                         if kinds[role] != "edmd"], "atom_steps_per_second")
     chute = {r["np"]: r["atom_steps_per_second"] for r in rows if r["scene"] == "chute"}
@@ -290,14 +294,18 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
 
 def speed_ups_by_repeat(rows: list[dict]) -> dict:
     """Per configuration, each repeat's 2-rank rate over the same repeat's
-    1-rank rate, in repeat order. The repeats take turns, and a repeat's
+    1-rank rate, in repeat order (rows keyed by repeat_numbers; without
+    them, by the order of their repeats' rates). The repeats take turns, and a repeat's
     two runs share their priority (workflow/scheduling.py: every run of
     repeat k before any of k + 1, and rank_pair_offset), so that they run
     one after the other unless a run of a higher priority became ready
     between them: a slow spell of the machine (one halved every rate of a
     round of this machine's bench) falls on both rather than on one."""
-    rate = {(r["configuration"], r["np"]): r["atom_steps_per_second_repeats"] for r in rows}
-    return {c: [two / one for one, two in zip(rate[(c, 1)], rate[(c, 2)])]
+    rate = {(r["configuration"], r["np"]):
+            dict(zip(r.get("repeat_numbers") or range(len(r["atom_steps_per_second_repeats"])),
+                     r["atom_steps_per_second_repeats"])) for r in rows}
+    return {c: [rate[(c, 2)][k] / rate[(c, 1)][k] for k in sorted(rate[(c, 1)])
+                if k in rate[(c, 2)]]
             for c, n in rate if n == 1 and (c, 2) in rate}
 
 

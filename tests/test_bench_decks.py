@@ -236,3 +236,8 @@ def test_speed_ups_pair_each_repeat_with_its_own_one_rank_run():
     assert bench.speed_ups_by_repeat(rows) == {"silo": pytest.approx([1.8, 1.8, 2.0])}
     assert bench.speed_ups(rows) == {"silo": pytest.approx(1.8)}
     assert bench.speed_up_ranges(rows) == {"silo": pytest.approx([1.8, 2.0])}
+    # keyed by repeat where the rows name them: the same pairs in another order
+    rows[1] = {**rows[1], "atom_steps_per_second_repeats": [4.4, 3.6, 1.8],
+               "repeat_numbers": [3, 1, 2]}
+    rows[0] = {**rows[0], "repeat_numbers": [1, 2, 3]}
+    assert bench.speed_ups_by_repeat(rows) == {"silo": pytest.approx([1.8, 1.8, 2.0])}
