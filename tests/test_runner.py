@@ -37,6 +37,19 @@ def test_lammps_ranks_run_one_thread_each(run_scene, monkeypatch):
     assert "2 MPI tasks x 1 OpenMP threads" in (rundir / "screen.log").read_text()
 
 
+def test_a_single_liggghts_rank_skips_openmpis_probe_of_its_network_layers(monkeypatch):
+    """A 1-rank LIGGGHTS run gets OpenMPI's ob1 point-to-point layer (it
+    sends no message; the probe of the others took 0.2 s of each start);
+    ranks that talk keep OpenMPI's own choice, and a user's setting wins."""
+    from workflow import run as wr
+    monkeypatch.delenv("OMPI_MCA_pml", raising=False)
+    deck = REPO / "decks" / "collision.in"
+    assert wr.engine_command("liggghts", 1, deck, {})[1]["OMPI_MCA_pml"] == "ob1"
+    assert "OMPI_MCA_pml" not in wr.engine_command("liggghts", 2, deck, {})[1]
+    monkeypatch.setenv("OMPI_MCA_pml", "ucx")
+    assert wr.engine_command("liggghts", 1, deck, {})[1]["OMPI_MCA_pml"] == "ucx"
+
+
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="one core: nothing to share")
 def test_liggghts_runs_side_by_side_do_not_share_a_core():
     """OpenMPI binds a run's rank 0 to core 0 unless told not to: two

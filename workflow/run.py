@@ -150,6 +150,14 @@ def engine_command(engine: str, np_ranks: int, deck: Path,
         launcher = openmpi_launcher(np_ranks)
         # containers often forbid the cross-memory attach OpenMPI tries first
         env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+        if np_ranks == 1:
+            # a single rank sends no message, so its point-to-point layer
+            # does not matter; left to choose, OpenMPI probes its cm (ofi,
+            # psm) and ucx layers first, which took 0.2 s of every start
+            # (measured: mpirun -np 1 liggghts on an empty deck 0.40 s, 0.19 s
+            # with ob1, the layer it chose anyway). Ranks that talk keep
+            # OpenMPI's choice (a cluster's ucx).
+            env.setdefault("OMPI_MCA_pml", "ob1")
     return launcher + exe + var_args, env
 
 
