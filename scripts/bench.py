@@ -110,32 +110,36 @@ def neighbours(rundir: Path) -> dict:
             "neighbour_builds": int(builds[-1]) if builds else None}
 
 
-def timed_from(params: dict, timed_from_t: dict) -> int:
-    """The first run command a configuration is timed from: the chute's
-    and lj's timed run alone (their last); a scene in `timed_from_t`
-    (scene: T) from the run command that starts at T of its t_run
-    (workflow/plans/bench.py: the silo once its bed has come down from
-    its lattice); every other from the first. A run resumed from a
-    checkpoint is refused for the latter: its screen.log starts at the
-    checkpoint, so its steps are not those of its t_run."""
-    if params["scene"] in ("chute", "bench_lj"):
+def timed_from(scene: str, t_run: str | None, resumed: bool, steps: list[int],
+               timed_from_t: dict) -> int:
+    """The first run command a configuration is timed from, given its run
+    commands' steps in order: the chute's and lj's timed run alone (their
+    last); a scene in `timed_from_t` (scene: T) from the run command that
+    starts at T of its t_run (workflow/plans/bench.py: the silo once its
+    bed has come down from its lattice); every other from the first. A run
+    resumed from a checkpoint is refused for the latter: its screen.log
+    starts at the checkpoint, so its steps are not those of its t_run."""
+    if scene in ("chute", "bench_lj"):
         return -1
-    if params["scene"] in timed_from_t:
-        if "resumed_from" in trajectory.read_run(params["dir"]):
-            raise cost.DataError(f"{params['dir']}: resumed from a checkpoint, so its "
-                                 "output holds only its last part: rerun the benchmark "
-                                 "(make bench reruns every run)")
-        t_run = float(params["values"]["t_run"])
-        return cost.first_run_from([n for _, n, _ in cost.loop_lines(params["dir"])],
-                                   timed_from_t[params["scene"]] / t_run)
+    if scene in timed_from_t:
+        if resumed:
+            raise cost.DataError(f"a {scene} resumed from a checkpoint: its output holds "
+                                 "only its last part; rerun the benchmark (make bench "
+                                 "reruns every run)")
+        return cost.first_run_from(steps, timed_from_t[scene] / float(t_run))
     return 0
 
 
 def measure(rundir: Path, label: str, timed_from_t: dict) -> dict:
     record = trajectory.read_run(rundir)
     params = trajectory.read_json(Path(rundir) / "params.json")
-    first = timed_from({**params, "dir": rundir}, timed_from_t)
-    loops = cost.loop_lines(rundir)[first:]
+    loops = cost.loop_lines(rundir)
+    try:
+        first = timed_from(params["scene"], params["values"].get("t_run"),
+                           "resumed_from" in record, [n for _, n, _ in loops], timed_from_t)
+    except cost.DataError as err:
+        raise cost.DataError(f"{rundir}: {err}") from None
+    loops = loops[first:]
     seconds = sum(s for s, _, _ in loops)
     steps = sum(n for _, n, _ in loops)
     if not steps:
@@ -294,16 +298,14 @@ def report(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None
 
 def speed_ups_by_repeat(rows: list[dict]) -> dict:
     """Per configuration, each repeat's 2-rank rate over the same repeat's
-    1-rank rate, in repeat order (rows keyed by repeat_numbers; without
-    them, by the order of their repeats' rates). The repeats take turns, and a repeat's
+    1-rank rate, in repeat order (matched by repeat_numbers). The repeats take turns, and a repeat's
     two runs share their priority (workflow/scheduling.py: every run of
     repeat k before any of k + 1, and rank_pair_offset), so that they run
     one after the other unless a run of a higher priority became ready
     between them: a slow spell of the machine (one halved every rate of a
     round of this machine's bench) falls on both rather than on one."""
     rate = {(r["configuration"], r["np"]):
-            dict(zip(r.get("repeat_numbers") or range(len(r["atom_steps_per_second_repeats"])),
-                     r["atom_steps_per_second_repeats"])) for r in rows}
+            dict(zip(r["repeat_numbers"], r["atom_steps_per_second_repeats"])) for r in rows}
     return {c: [rate[(c, 2)][k] / rate[(c, 1)][k] for k in sorted(rate[(c, 1)])
                 if k in rate[(c, 2)]]
             for c, n in rate if n == 1 and (c, 2) in rate}

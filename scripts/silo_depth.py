@@ -54,7 +54,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         data["series"][f"{mu:g}"] = {"points": pts, **{k: v for k, v in dep.items()
                                                        if k != "torricelli_slope"}}
     x = np.linspace(0, np.sqrt(max(p["head"] for ps in series.values() for p in ps)), 20)
-    ax_v.plot(x, np.sqrt(2 * g) * x, "k--", lw=1, label="fluid: sqrt(2 g h)")
+    ax_v.plot(x, data["torricelli_slope"] * x, "k--", lw=1, label="fluid: sqrt(2 g h)")
     ax_v.set_xlabel("sqrt(head h / L)")
     ax_v.set_ylabel("outlet centre velocity v0 [L/T]")
     ax_v.set_ylim(0, None)

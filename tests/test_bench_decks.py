@@ -11,7 +11,6 @@ never for speed.
   own, taking turns; the bench reports each configuration's median repeat
   and judges the goal on all of them.
 """
-import json
 import math
 import re
 
@@ -213,31 +212,30 @@ def test_the_silo_is_timed_from_its_flowing_part(tmp_path):
     (tmp_path / "screen.log").write_text("".join(
         _table(s / 2, s / 2, s / 2).replace("Loop time of 1.0", f"Loop time of {s}")
         .replace("100 steps", f"{n} steps").replace("2 procs", "1 procs") for s, n in loops))
-    (tmp_path / "done.json").write_text(json.dumps({"engine": "lammps", "np": 1}))
-    params = {"scene": "silo", "values": {"t_run": "0.4"}, "dir": tmp_path}
-    assert bench.timed_from(params, {"silo": 0.2}) == 2
-    assert bench.timed_from({**params, "scene": "hopper"}, {"silo": 0.2}) == 0
-    assert bench.timed_from({**params, "scene": "chute"}, {}) == -1
+    steps = [n for _, n in loops]
+    assert bench.timed_from("silo", "0.4", False, steps, {"silo": 0.2}) == 2
+    assert bench.timed_from("hopper", "0.4", False, steps, {"silo": 0.2}) == 0
+    assert bench.timed_from("chute", None, False, steps, {}) == -1
     assert bench.breakdown(tmp_path, first=2)["Pair"] == pytest.approx(1.0)
     # a resumed run's output starts at its checkpoint: its steps are not
     # those of its t_run, and it is refused rather than timed from elsewhere
-    (tmp_path / "done.json").write_text(json.dumps(
-        {"engine": "lammps", "np": 1, "resumed_from": {"step": 100, "t": 0.1}}))
     with pytest.raises(DataError, match="resumed from a checkpoint"):
-        bench.timed_from(params, {"silo": 0.2})
+        bench.timed_from("silo", "0.4", True, steps, {"silo": 0.2})
 
 
 def test_speed_ups_pair_each_repeat_with_its_own_one_rank_run():
     """A slow round halves both runs of its repeat: its ratio stays, where
     the slowest 2-rank run over the fastest 1-rank one would not."""
-    rows = [{"configuration": "silo", "np": 1, "atom_steps_per_second_repeats": [2.0, 1.0, 2.2]},
-            {"configuration": "silo", "np": 2, "atom_steps_per_second_repeats": [3.6, 1.8, 4.4]},
-            {"configuration": "hopper", "np": 1, "atom_steps_per_second_repeats": [1.0]}]
+    rows = [{"configuration": "silo", "np": 1, "atom_steps_per_second_repeats": [2.0, 1.0, 2.2],
+             "repeat_numbers": [1, 2, 3]},
+            {"configuration": "silo", "np": 2, "atom_steps_per_second_repeats": [3.6, 1.8, 4.4],
+             "repeat_numbers": [1, 2, 3]},
+            {"configuration": "hopper", "np": 1, "atom_steps_per_second_repeats": [1.0],
+             "repeat_numbers": [1]}]
     assert bench.speed_ups_by_repeat(rows) == {"silo": pytest.approx([1.8, 1.8, 2.0])}
     assert bench.speed_ups(rows) == {"silo": pytest.approx(1.8)}
     assert bench.speed_up_ranges(rows) == {"silo": pytest.approx([1.8, 2.0])}
     # keyed by repeat where the rows name them: the same pairs in another order
     rows[1] = {**rows[1], "atom_steps_per_second_repeats": [4.4, 3.6, 1.8],
                "repeat_numbers": [3, 1, 2]}
-    rows[0] = {**rows[0], "repeat_numbers": [1, 2, 3]}
     assert bench.speed_ups_by_repeat(rows) == {"silo": pytest.approx([1.8, 1.8, 2.0])}

@@ -405,24 +405,19 @@ def session_alive(sid: int) -> bool:
     return bool(session_pids(sid))
 
 
-def kill_session(sid: int, signum: int = signal.SIGKILL) -> None:
-    """Send `signum` to every process of session `sid` (an engine's MPI job,
-    its ranks included)."""
-    for pid in session_pids(sid):
-        try:
-            os.kill(pid, signum)
-        except (ProcessLookupError, PermissionError):
-            pass
-
-
 def end_session(sid: int, timeout: float = 10.0) -> bool:
-    """SIGKILL what is left of session `sid` and wait for it to end; False
-    if some process of it still runs after `timeout` seconds."""
+    """SIGKILL every process left of session `sid` (an engine's MPI job,
+    its ranks included) until none is; False if some process of it still
+    runs after `timeout` seconds."""
     deadline = time.time() + timeout
-    while session_alive(sid):
+    while pids := session_pids(sid):
         if time.time() > deadline:
             return False
-        kill_session(sid)
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except (ProcessLookupError, PermissionError):
+                pass
         time.sleep(0.05)
     return True
 

@@ -124,7 +124,7 @@ def rank_pair_offset(scene: str, name: str) -> float:
         return 0.0
     fields.pop("np", None)
     fields.pop("repeat", None)      # the repeats are kept apart by REPEAT_STEP
-    key = f"{scene}/" + "_".join(f"{k}~{v}" for k, v in sorted(fields.items()))
+    key = repr((scene, sorted(fields.items())))
     return (zlib.crc32(key.encode()) % 1000) * 1e-5
 
 
