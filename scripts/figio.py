@@ -50,10 +50,14 @@ variant_settings: dict[str, str] = {}
 
 def save(fig, stem: str | Path, data: dict) -> None:
     """Save fig as STEM.png and data as STEM.json (write, then rename),
-    with the variant's `settings` when it has any."""
+    with the variant's `settings` when it has any, in the JSON and in the
+    PNG's lower right corner (a variant's picture is not the default's)."""
     stem = Path(stem)
     if variant_settings:
         data = {**data, "settings": dict(variant_settings)}
+        fig.text(0.998, 0.002, "variant: " + ", ".join(f"{k} = {v}" for k, v
+                                                       in sorted(variant_settings.items())),
+                 ha="right", va="bottom", fontsize=8, color="0.3")
     stem.parent.mkdir(parents=True, exist_ok=True)
     tmp_json = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
     tmp_png = stem.with_name(f".{stem.name}.png.tmp{os.getpid()}")

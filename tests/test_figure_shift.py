@@ -1,0 +1,58 @@
+"""analysis.figure_shift: a figure's seed ensembles under two settings."""
+import numpy as np
+import pytest
+
+from analysis.figure_shift import ensembles, shifts
+from analysis.results import ensemble
+
+
+def figure(rate_seeds, speed_seeds, single=(1.0,)):
+    """A figure JSON with two ensembles in a list and one of a single seed."""
+    many = ensemble([{"rate": r, "v": v} for r, v in zip(rate_seeds, speed_seeds)],
+                    ("rate", "v"))
+    return {"holes": [many, ensemble([{"rate": 1.0, "v": 1.0}] * 3, ("rate", "v"))],
+            "moving": {"floor": ensemble([{"T": t} for t in single], ("T",))},
+            "parameters": {"kn": 1e6}}
+
+
+def test_ensembles_are_found_where_they_sit():
+    paths = [p for p, _ in ensembles(figure([1, 2, 3], [1, 2, 3]))]
+    assert paths == ["holes[0]", "holes[1]", "moving/floor"]
+
+
+def test_a_shift_of_many_standard_errors_is_resolved_and_none_is_not():
+    rng = np.random.default_rng(1)
+    noise = rng.normal(0.0, 0.01, 3)
+    base = figure(100 + noise, 3 + noise)
+    moved = figure(110 + noise[::-1], 3 + noise[::-1])   # rate +10%, v the same seeds
+    s = shifts(base, moved)
+    by = {(r["path"], r["quantity"]): r for r in s["rows"]}
+    assert by[("holes[0]", "rate")]["resolved"]
+    assert by[("holes[0]", "rate")]["relative"] == pytest.approx(0.10, rel=1e-3)
+    assert not by[("holes[0]", "v")]["resolved"]
+    # the ensemble of one seed is left out and named
+    assert s["single_seed"] == ["moving/floor"]
+    assert s["compared"] == 4 and s["resolved"] == 1 and s["resolved_familywise"] == 1
+
+
+def test_the_family_correction_is_stricter_than_each_interval():
+    # means 0 and 1.5 on three seeds of scatter 0.5 a side: a shift of 3.7
+    # standard errors, beyond Student's 2.78 at 95% on 4 degrees of freedom,
+    # within the 6.0 at the 99.6% that 12 comparisons ask of each
+    a = [-0.5, 0.0, 0.5]
+    b = [1.0, 1.5, 2.0]
+    base, moved = figure(a, a), figure(b, a)
+    for i in range(2, 6):       # more quantities in the family
+        for fig, seeds in ((base, a), (moved, a)):
+            fig[f"extra{i}"] = ensemble([{"x": x, "y": x} for x in seeds], ("x", "y"))
+    s = shifts(base, moved)
+    row = next(r for r in s["rows"] if r["path"] == "holes[0]" and r["quantity"] == "rate")
+    assert s["compared"] == 12
+    assert row["resolved"] and not row["resolved_familywise"]
+
+
+def test_figures_of_different_plans_are_refused():
+    other = figure([1, 2, 3], [1, 2, 3])
+    del other["moving"]
+    with pytest.raises(ValueError, match="moving/floor"):
+        shifts(figure([1, 2, 3], [1, 2, 3]), other)
