@@ -119,3 +119,17 @@ def totals(rundirs) -> dict:
             wall += rec["wall_seconds"]
             n += 1
     return {"runs": n, "engine_cpu_seconds": cpu, "run_wall_seconds": wall}
+
+
+def parked_atom_steps(exit_steps, loops: list[tuple[float, int, int]]) -> int:
+    """The atom-steps a discharge spent on disks it had parked: a disk
+    logged as leaving at step s (exits.dump, at the exit check that parks
+    it) is carried, at rest below the floor, through every step from s to
+    the run's last, which the engines count among their atoms (`loops`:
+    loop_lines, whose steps run from step 0 on). Not for the silo, which
+    feeds its parked disks back into play."""
+    last = sum(steps for _, steps, _ in loops)
+    exit_steps = [int(s) for s in exit_steps]
+    if any(s < 0 or s > last for s in exit_steps):
+        raise DataError(f"an exit logged at a step outside the run's 0..{last}")
+    return sum(last - s for s in exit_steps)

@@ -31,10 +31,14 @@ import time
 from pathlib import Path
 
 from analysis import cost
+from analysis.hopper import read_exit_log
 from analysis.results import plain
 from workflow import build, figures
 
 
+# the scenes whose exits stay parked to the end (the discharges; the silo
+# feeds its parked disks back into play)
+PARKING_SCENES = ("hopper", "fluid")
 # what the paper tier should cost: its work in atom-steps, and its wall time
 # over loop core-seconds / cores (the scheduling's loss)
 PAPER_TIER_GOALS = {"atom_steps": 3e9, "wall_over_loop_per_core": 1.1}
@@ -70,11 +74,15 @@ def profile(root: Path, runs: list[Path], figure_names: list[str],
             loops = []
         loop = sum(s for s, _, _ in loops)
         job = job_seconds(root / ".timing" / d.parent.name / f"{d.name}.tsv")
+        parked = None
+        if d.parent.name in PARKING_SCENES and loops and (d / "exits.dump").is_file():
+            parked = cost.parked_atom_steps(read_exit_log(d / "exits.dump")[:, 0], loops)
         rows.append({"run": f"{d.parent.name}/{d.name}", "job_seconds": job,
                      "engine_seconds": record["wall_seconds"], "loop_seconds": loop,
                      "startup_seconds": record["wall_seconds"] - loop,
                      "runner_seconds": (job - record["wall_seconds"]) if job else None,
                      "atom_steps": sum(n * a for _, n, a in loops),
+                     "parked_atom_steps": parked,
                      "loop_core_seconds": loop * record.get("np", 1),
                      "np": record.get("np", 1)})
     figs = {name: job_seconds(root / ".timing" / f"figure_{name}.tsv") for name in figure_names}
@@ -84,6 +92,7 @@ def profile(root: Path, runs: list[Path], figure_names: list[str],
     return {"atom_steps": sum(r["atom_steps"] for r in rows),
             "loop_core_seconds": total("loop_core_seconds"),
             "atom_steps_by_scene": by_scene(rows),
+            "parked_atom_steps_by_scene": by_scene(rows, "parked_atom_steps"),
             "loop_seconds": total("loop_seconds"), "startup_seconds": total("startup_seconds"),
             "runner_seconds": total("runner_seconds"),
             "figure_seconds": figs, "idle_core_seconds": round(core_seconds - jobs, 1),
@@ -93,11 +102,13 @@ def profile(root: Path, runs: list[Path], figure_names: list[str],
             "longest_runs": sorted(rows, key=lambda r: -(r["job_seconds"] or 0))[:10]}
 
 
-def by_scene(rows: list[dict]) -> dict:
+def by_scene(rows: list[dict], key: str = "atom_steps") -> dict:
+    """The rows' `key` summed per scene, over the rows that have it."""
     out = {}
     for r in rows:
-        scene = r["run"].split("/")[0]
-        out[scene] = out.get(scene, 0) + r["atom_steps"]
+        if r.get(key) is not None:
+            scene = r["run"].split("/")[0]
+            out[scene] = out.get(scene, 0) + r[key]
     return out
 
 
@@ -150,6 +161,19 @@ def root_refusal(root: Path, tiers: list[str]) -> str | None:
             return (f"the {tier} tier reuses {len(missing)} runs of the {first} tier that "
                     f"{root} has not finished (e.g. {missing[0]}): time that tier first, "
                     "in the same call")
+    return None
+
+
+def cpu_model() -> str | None:
+    """This machine's processor, as /proc/cpuinfo names it (None where it
+    does not): a tier's row says where it was timed, since save keeps the
+    rows of tiers timed earlier, perhaps elsewhere."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
     return None
 
 
@@ -206,6 +230,7 @@ def main(argv=None) -> int:
         cores = build.machine_cores()
         prof = profile(root, new, names, wall * cores)
         rows.append({"tier": tier, "wall_seconds": round(wall, 1), "exit_status": done.returncode,
+                     "cpu": cpu_model(),
                      "runs_made": len(new), "engine_cpu_seconds": round(totals["engine_cpu_seconds"], 1),
                      "atom_steps": prof["atom_steps"],
                      "loop_core_seconds": prof["loop_core_seconds"],
