@@ -46,7 +46,6 @@ from __future__ import annotations
 
 import argparse
 import fcntl
-import importlib.util
 import json
 import os
 import re
@@ -55,6 +54,7 @@ import signal
 import socket
 import subprocess
 import sys
+import sysconfig
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -101,11 +101,14 @@ def lammps_paths() -> tuple[Path, Path, Path]:
     The lmp binary needs libmpi.so.12 from the venv's lib/ on its library
     path; the wheel's own `lmp` wrapper sets it up the same way.
     """
-    spec = importlib.util.find_spec("lammps")
-    if spec is None or not spec.submodule_search_locations:
+    # the package's directory, not importlib's spec of it: a spec lookup
+    # runs the venv's import hook, which loads libmpi into this process
+    # (workflow/lammps_mpi_preload.pth), which the runner does not need
+    package = Path(sysconfig.get_paths()["purelib"]) / "lammps"
+    if not (package / "__init__.py").is_file():
         raise RunError("the lammps wheel is not installed in this Python "
                        f"({sys.executable}); run `make venv`")
-    lmp = Path(spec.submodule_search_locations[0]) / "lmp"
+    lmp = package / "lmp"
     mpirun = Path(sys.executable).parent / "mpirun"
     libdir = Path(sys.prefix) / "lib"
     for path in (lmp, mpirun, libdir / "libmpi.so.12"):
