@@ -88,6 +88,17 @@ def mean_interval(values, level: float = 0.95) -> dict:
             "n": n, "level": level}
 
 
+def relative_to(values, reference: float, level: float = 0.95) -> dict:
+    """mean(values) / reference - 1 for independent values (seeds' means)
+    against a reference known without error (a published number): its
+    Student-t interval at `level` over the values (mean_interval, nan with
+    fewer than two) and whether it is resolved (the interval excludes 0)."""
+    out = mean_interval(np.asarray(values, dtype=float) / reference - 1.0, level)
+    lo, hi = out["interval"]
+    out["resolved"] = bool(np.isfinite(lo) and (lo > 0 or hi < 0))
+    return out
+
+
 def unpaired_difference(a, b, level: float = 0.95) -> dict:
     """mean(b) - mean(a) of two independent samples (two engines' seeds):
     Welch's interval at `level` (Welch-Satterthwaite degrees of freedom),

@@ -17,7 +17,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from analysis import contact, hopper, paper
+from analysis import contact, hopper, paper, results
 from scripts import figio
 
 WINDOW = 25
@@ -90,6 +90,8 @@ def paper_rows(rows: list[dict], D: float) -> None:
         row["paper_v"] = ref
         row["paper_v_over_sqrt_ga"] = ref / np.sqrt(paper.G * row["a_over_D"] * D) \
             if ref else None
+        # ours against the paper's (one run each, no error): over our beds
+        row["v_over_paper"] = results.relative_to(row["v_mean_seeds"], ref) if ref else None
 
 
 def by_hole(runs: dict) -> tuple[list, list]:

@@ -92,3 +92,15 @@ def test_coverage_level_inverts_the_coverage_factor():
         assert results.coverage_level(k, dof) == pytest.approx(0.95, abs=1e-9)
     with pytest.raises(ValueError, match="factor"):
         results.coverage_level(-1.0)
+
+
+def test_relative_to_a_published_number_is_resolved_only_past_students_interval():
+    # three seeds 1.1, 1.2, 1.3 against 1: +20%, its standard error 5.8%,
+    # Student's 4.30 on 2 degrees of freedom: [-4.8%, +45%], not resolved
+    near = results.relative_to([1.1, 1.2, 1.3], 1.0)
+    assert near["mean"] == pytest.approx(0.2)
+    assert near["interval"] == pytest.approx([0.2 - 0.2484, 0.2 + 0.2484], abs=1e-3)
+    assert not near["resolved"]
+    assert results.relative_to([2.0, 2.1, 1.9], 1.0)["resolved"]
+    one = results.relative_to([1.5], 1.0)
+    assert one["n"] == 1 and not one["resolved"]
