@@ -14,30 +14,38 @@ default's mean.
 """
 from __future__ import annotations
 
-from analysis.results import unpaired_difference
+from analysis.results import mean_interval, unpaired_difference
 
 SEEDS = "_seeds"
 
 
-def ensembles(tree, where: str = "") -> list[tuple[str, dict]]:
-    """(path, ensemble) of every dict in a figure JSON that has `n_seeds`,
-    in document order; a path joins dict keys with "/" and list indices as
-    [i]."""
+def ensembles(tree, keys: tuple = ()) -> list[tuple[tuple, dict]]:
+    """(keys, ensemble) of every dict in a figure JSON that has `n_seeds`,
+    in document order; keys are the dict keys and list indices that lead
+    to it from the top (path_name spells them)."""
     found = []
     if isinstance(tree, dict):
         if "n_seeds" in tree:
-            found.append((where, tree))
+            found.append((keys, tree))
         for key, value in tree.items():
-            found += ensembles(value, f"{where}/{key}" if where else str(key))
+            found += ensembles(value, keys + (key,))
     elif isinstance(tree, list):
         for i, value in enumerate(tree):
-            found += ensembles(value, f"{where}[{i}]")
+            found += ensembles(value, keys + (i,))
     return found
+
+
+def path_name(keys: tuple) -> str:
+    """keys as a path: dict keys joined by "/", list indices as [i]."""
+    out = ""
+    for k in keys:
+        out += f"[{k}]" if isinstance(k, int) else (f"/{k}" if out else str(k))
+    return out
 
 
 def shifts(default: dict, variant: dict, level: float = 0.95) -> dict:
     """Every quantity of every ensemble that both figures hold with at
-    least two seeds: {"rows": [{path, quantity, n, default, variant,
+    least two seeds: {"rows": [{path, keys, quantity, n, default, variant,
     difference, interval, relative, relative_interval, resolved,
     resolved_familywise}], "compared": m, "resolved": count at `level`,
     "resolved_familywise": count at 1 - (1 - level) / m, "single_seed":
@@ -47,26 +55,27 @@ def shifts(default: dict, variant: dict, level: float = 0.95) -> dict:
     mine = dict(ensembles(default))
     theirs = dict(ensembles(variant))
     if set(mine) != set(theirs):
-        odd = sorted(set(mine) ^ set(theirs))
+        odd = sorted(map(path_name, set(mine) ^ set(theirs)))
         raise ValueError(f"the figures hold different ensembles ({odd[0]} is in one only): "
                          "they were not built from the same plan")
     pairs, single = [], []
-    for path, ens in mine.items():
-        other = theirs[path]
+    for keys, ens in mine.items():
+        other = theirs[keys]
         if min(ens["n_seeds"], other["n_seeds"]) < 2:
-            single.append(path)
+            single.append(path_name(keys))
             continue
         for key in ens:
             if key.endswith(SEEDS) and key != "n_seeds" and key in other:
-                pairs.append((path, key[:-len(SEEDS)], ens[key], other[key]))
+                pairs.append((keys, key[:-len(SEEDS)], ens[key], other[key]))
     m = len(pairs)
     family = 1.0 - (1.0 - level) / m if m else level
     rows = []
-    for path, quantity, a, b in pairs:
+    for keys, quantity, a, b in pairs:
         d = unpaired_difference(a, b, level)
         wide = unpaired_difference(a, b, family)
-        rows.append({"path": path, "quantity": quantity, "n": d["n"],
-                     "default": float(sum(a) / len(a)), "variant": float(sum(b) / len(b)),
+        rows.append({"path": path_name(keys), "keys": list(keys), "quantity": quantity,
+                     "n": d["n"], "default": mean_interval(a)["mean"],
+                     "variant": mean_interval(b)["mean"],
                      "difference": d["difference"], "interval": d["interval"],
                      "relative": d["relative"], "relative_interval": d["relative_interval"],
                      "resolved": d["resolved"], "resolved_familywise": wide["resolved"]})

@@ -88,15 +88,20 @@ def mean_interval(values, level: float = 0.95) -> dict:
             "n": n, "level": level}
 
 
+def _resolved_mean(values, level: float) -> dict:
+    """mean_interval, and whether its interval excludes 0 (`resolved`)."""
+    out = mean_interval(values, level)
+    lo, hi = out["interval"]
+    out["resolved"] = bool(np.isfinite(lo) and (lo > 0 or hi < 0))
+    return out
+
+
 def relative_to(values, reference: float, level: float = 0.95) -> dict:
     """mean(values) / reference - 1 for independent values (seeds' means)
     against a reference known without error (a published number): its
     Student-t interval at `level` over the values (mean_interval, nan with
     fewer than two) and whether it is resolved (the interval excludes 0)."""
-    out = mean_interval(np.asarray(values, dtype=float) / reference - 1.0, level)
-    lo, hi = out["interval"]
-    out["resolved"] = bool(np.isfinite(lo) and (lo > 0 or hi < 0))
-    return out
+    return _resolved_mean(np.asarray(values, dtype=float) / reference - 1.0, level)
 
 
 def unpaired_difference(a, b, level: float = 0.95) -> dict:
@@ -133,7 +138,4 @@ def paired_difference(a, b, level: float = 0.95) -> dict:
     the differences, and whether it is resolved (its interval excludes 0)."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     keep = np.isfinite(a) & np.isfinite(b)
-    out = mean_interval(b[keep] - a[keep], level)
-    lo, hi = out["interval"]
-    out["resolved"] = bool(np.isfinite(lo) and (lo > 0 or hi < 0))
-    return out
+    return _resolved_mean(b[keep] - a[keep], level)

@@ -373,13 +373,14 @@ def plot(stem: str, rows: list[dict], events: list[dict], facts: dict) -> None:
     ev.set_ylabel("events per second (edmd, 1 core)")
     ev.margins(y=0.25)
     ev.legend(fontsize=7, loc="upper left")
+    by_repeat = speed_ups_by_repeat(rows)
     figio.save(fig, stem, {"cores": os.cpu_count(), **facts, "published": PUBLISHED,
                            "speed_up_1_to_2_ranks": speed_ups(rows),
                            "speed_up_1_to_2_ranks_range": speed_up_ranges(rows),
-                           "speed_up_1_to_2_ranks_by_repeat": speed_ups_by_repeat(rows),
+                           "speed_up_1_to_2_ranks_by_repeat": by_repeat,
                            "speed_up_1_to_2_ranks_goal": {
                                c: goal_verdict(r, facts["two_rank_goal"])
-                               for c, r in speed_ups_by_repeat(rows).items()
+                               for c, r in by_repeat.items()
                                if c.split("/")[0] in facts["two_rank_goal_scenes"]},
                            "engines": figio.engines(rows + events), "runs": rows,
                            "event_driven": events})

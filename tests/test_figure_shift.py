@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from analysis.figure_shift import ensembles, shifts
+from analysis.figure_shift import ensembles, path_name, shifts
 from analysis.results import ensemble
 
 
@@ -16,7 +16,7 @@ def figure(rate_seeds, speed_seeds, single=(1.0,)):
 
 
 def test_ensembles_are_found_where_they_sit():
-    paths = [p for p, _ in ensembles(figure([1, 2, 3], [1, 2, 3]))]
+    paths = [path_name(keys) for keys, _ in ensembles(figure([1, 2, 3], [1, 2, 3]))]
     assert paths == ["holes[0]", "holes[1]", "moving/floor"]
 
 
