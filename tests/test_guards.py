@@ -102,3 +102,52 @@ def test_cli_rejects_bad_np(capsys):
     with pytest.raises(SystemExit):
         runner.parse_args(["decks/collision.in", "r", "--np", "two"])
     assert "NP='two'" in capsys.readouterr().err
+
+
+# formulas as the decks write them: precedence, a minus after an operand
+# and before one, right-associative powers, comparisons and logic as 1/0,
+# the functions the guards use
+FORMULAS = ["20-floor(20)", "-2^2", "2^3^2", "2*-3+1", "-(3-5)*2", "7 % 3 - 1",
+            "1 < 2 || 0 != 0", "2 < 1 && 1", "!0 + 1", "!(3 >= 3)", "3 == 3.0",
+            "sqrt(2)*ceil(1.5)/floor(2.5)", "round(2.4)+round(-2.6)", "round(2.5)", "round(-0.5)", "round(-2.5)", "exp(ln(3))",
+            "atan2(1,1)*4/PI", "1.5e-3*1e3", ".5+2"]
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_formulas_read_as_the_engines_read_them(tmp_path, engine):
+    """workflow.guards evaluates equal-style formulas (a formula read once
+    into a tree, then evaluated) to the value each engine gives them, to
+    its 15 printed digits: the guards judged before an engine starts are
+    the decks' own."""
+    import subprocess
+
+    from workflow import guards
+    deck = tmp_path / "formulas.in"
+    deck.write_text("".join(f"variable f{k} equal \"{f}\"\nprint \"FORMULA {k} ${{f{k}}}\"\n"
+                            for k, f in enumerate(FORMULAS)))
+    cmd, env = runner.engine_command(engine, 1, deck, {})
+    out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True,
+                         timeout=120)
+    printed = {int(w[1]): w[2] for w in (line.split() for line in out.stdout.splitlines())
+               if len(w) == 3 and w[0] == "FORMULA"}
+    assert sorted(printed) == list(range(len(FORMULAS))), out.stdout[-2000:]
+    for k, formula in enumerate(FORMULAS):
+        ours = guards.engine_format(guards.evaluate(formula, lambda name: None))
+        assert float(ours) == float(printed[k]), (formula, ours, printed[k])
+
+
+def test_a_resolved_run_skips_the_guards_alone():
+    """Run.resolved (the schedule's reading of recorded runs) names and
+    values a run as Run.make does and checks every input's declared range,
+    but walks no deck guard: a run a guard refuses is resolved, one out of
+    a declared range is not."""
+    refused = {"steps_per_contact": 5}
+    with pytest.raises(schema.ParameterError, match="time step too large"):
+        schema.Run.make("collision", refused)
+    assert schema.Run.resolved("collision", refused).name == "steps_per_contact~5"
+    with pytest.raises(schema.ParameterError, match="e = 1.2 is out of range"):
+        schema.Run.resolved("collision", {"e": 1.2})
+    made = schema.parse("hopper", "a~7_bed.seed~49979687")
+    resolved = schema.parse("hopper", "a~7_bed.seed~49979687", guarded=False)
+    assert (resolved, resolved.values) == (made, made.values)
+    assert resolved.upstream(guarded=False) == made.upstream()

@@ -125,24 +125,33 @@ def _include_paths(target: str, engine: str | None, values: dict) -> list[Path]:
         return "\0"
     path = _REFERENCE.sub(fill, target)
     if "\0" not in path:
-        candidate = Path(path)
-        return [candidate] if candidate.is_file() and _under_decks(candidate) else []
+        found = deck_file(Path(path))
+        return [found] if found is not None else []
     if not path.startswith(str(DECKS)):
         return []
     pattern = path.replace(str(DECKS) + "/", "", 1).replace("\0", "*")
     return sorted(p for p in DECKS.glob(pattern) if p.is_file())
 
 
-def _under_decks(path: Path) -> bool:
-    try:
-        path.resolve().relative_to(DECKS)
-        return True
-    except ValueError:
-        return False
+@lru_cache(maxsize=4096)
+def _resolved(path: Path) -> Path:
+    """path.resolve(), once per path: a run's checks and digest walk the
+    same includes several times, and each resolve asks the file system."""
+    return path.resolve()
+
+
+@lru_cache(maxsize=4096)
+def deck_file(path: Path) -> Path | None:
+    """The file `path` names, resolved, if it is a file under decks/
+    (None otherwise): what an include or a command's ${decks}/... reads.
+    The deck scans and the guards' walks (workflow.guards) ask it for the
+    same paths many times over."""
+    return _resolved(path) if path.is_file() and _resolved(path).is_relative_to(DECKS) \
+        else None
 
 
 def _walk(deck: Path, engine: str | None, values: dict, seen: list[Path], found: dict):
-    deck = deck.resolve()
+    deck = _resolved(deck)
     if deck not in seen:
         seen.append(deck)
     for number, command, annotation in file_lines(deck):
@@ -162,14 +171,14 @@ def _walk(deck: Path, engine: str | None, values: dict, seen: list[Path], found:
                                           d.line, d.expression)
         elif m := _INCLUDE.match(command):
             for path in _include_paths(m.group(1), engine, values):
-                if path.resolve() not in seen:
+                if _resolved(path) not in seen:
                     _walk(path, engine, values, seen, found)
         else:
             # a file under decks/ the command reads (a mesh, a data file)
             for ref in _DECKS_FILE.findall(command):
                 for path in _include_paths(ref, engine, values):
-                    if path.resolve() not in seen:
-                        seen.append(path.resolve())
+                    if _resolved(path) not in seen:
+                        seen.append(_resolved(path))
 
 
 def scan(deck: Path, engine: str | None = None, values: dict | None = None

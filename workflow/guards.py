@@ -51,7 +51,9 @@ _FUNCTIONS = {
     "sqrt": math.sqrt, "exp": math.exp, "ln": math.log, "log": math.log10,
     "abs": abs, "sin": math.sin, "cos": math.cos, "tan": math.tan,
     "asin": math.asin, "acos": math.acos, "atan": math.atan, "atan2": math.atan2,
-    "ceil": math.ceil, "floor": math.floor, "round": lambda x: float(round(x)),
+    "ceil": math.ceil, "floor": math.floor,
+    # the engines' round: halves up, to +inf (-0.5 -> 0; Python's round: to even)
+    "round": lambda x: float(math.ceil(x) if x - math.floor(x) >= 0.5 else math.floor(x)),
 }
 _CONSTANTS = {"PI": math.pi}
 # binary operators, loosest first (the engines' precedence)
@@ -59,7 +61,7 @@ _LEVELS = (("||",), ("&&",), ("==", "!="), ("<", "<=", ">", ">="), ("+", "-"),
            ("*", "/", "%"), ("^",))
 
 
-def _tokens(text: str) -> list[str]:
+def _tokens(text: str) -> tuple[str, ...]:
     out, pos = [], 0
     text = text.strip()
     while pos < len(text):
@@ -68,18 +70,21 @@ def _tokens(text: str) -> list[str]:
             raise Unknown(f"cannot read {text[pos:]!r}")
         out.append(m.group(m.lastindex))
         pos = m.end()
-    return out
+    return tuple(out)
 
 
 class _Formula:
-    def __init__(self, text: str, lookup):
-        self.tokens, self.k, self.lookup = _tokens(text), 0, lookup
+    """An equal-style formula read into a tree of tuples: ("n", value),
+    ("v", name), ("neg", x), ("!", x), (op, a, b), ("f", name, args)."""
 
-    def value(self) -> float:
-        v = self.binary(0)
+    def __init__(self, text: str):
+        self.tokens, self.k = _tokens(text), 0
+
+    def tree(self) -> tuple:
+        node = self.binary(0)
         if self.k != len(self.tokens):
             raise Unknown(f"trailing {self.tokens[self.k:]}")
-        return v
+        return node
 
     def peek(self):
         return self.tokens[self.k] if self.k < len(self.tokens) else None
@@ -91,39 +96,36 @@ class _Formula:
         self.k += 1
         return tok
 
-    def binary(self, level: int) -> float:
+    def binary(self, level: int) -> tuple:
         if level == len(_LEVELS):
             return self.unary()
         left = self.binary(level + 1)
         while self.peek() in _LEVELS[level]:
             op = self.take()
-            right = self.binary(level + 1) if op != "^" else self.binary(level)
-            left = _apply(op, left, right)
+            right = self.binary(level + 1)      # left to right, ^ too (2^3^2 = 64)
+            left = (op, left, right)
         return left
 
-    def unary(self) -> float:
+    def unary(self) -> tuple:
         tok = self.peek()
-        if tok == "-":
+        if tok in ("-", "!"):
             self.take()
-            return -self.unary()
-        if tok == "!":
-            self.take()
-            return float(self.unary() == 0.0)
+            return ("neg" if tok == "-" else tok, self.unary())
         return self.atom()
 
-    def atom(self) -> float:
+    def atom(self) -> tuple:
         tok = self.take()
         if tok == "(":
-            v = self.binary(0)
+            node = self.binary(0)
             if self.take() != ")":
                 raise Unknown("unbalanced parentheses")
-            return v
+            return node
         if tok[0].isdigit() or tok[0] == ".":
-            return float(tok)
+            return ("n", float(tok))
         if tok in _CONSTANTS:
-            return _CONSTANTS[tok]
+            return ("n", _CONSTANTS[tok])
         if tok.startswith("v_"):
-            return float(self.lookup(tok[2:]))
+            return ("v", tok[2:])
         if tok in _FUNCTIONS and self.peek() == "(":
             self.take()
             args = [self.binary(0)]
@@ -132,10 +134,32 @@ class _Formula:
                 args.append(self.binary(0))
             if self.take() != ")":
                 raise Unknown("unbalanced parentheses")
-            return float(_FUNCTIONS[tok](*args))
+            return ("f", tok, tuple(args))
         # thermo keywords (step, atoms), group functions (count, xcm),
         # computes and fixes: a running engine's
         raise Unknown(tok)
+
+
+@lru_cache(maxsize=8192)
+def _tree(text: str) -> tuple:
+    """The formula's tree, each text read once (a walk evaluates the same
+    formulas many times over)."""
+    return _Formula(text).tree()
+
+
+def _value(node: tuple, lookup) -> float:
+    kind = node[0]
+    if kind == "n":
+        return node[1]
+    if kind == "v":
+        return float(lookup(node[1]))
+    if kind == "neg":
+        return -_value(node[1], lookup)
+    if kind == "!":
+        return float(_value(node[1], lookup) == 0.0)
+    if kind == "f":
+        return float(_FUNCTIONS[node[1]](*(_value(a, lookup) for a in node[2])))
+    return _apply(kind, _value(node[1], lookup), _value(node[2], lookup))
 
 
 def _apply(op: str, a: float, b: float) -> float:
@@ -162,7 +186,7 @@ def evaluate(text: str, lookup) -> float:
     """An equal-style formula's value; `lookup(name)` gives a variable's
     (v_NAME). Unknown when it needs a running engine."""
     try:
-        return _Formula(text, lookup).value()
+        return _value(_tree(text), lookup)
     except (ValueError, OverflowError, ZeroDivisionError, TypeError) as err:
         raise Unknown(str(err)) from None
 
@@ -192,8 +216,16 @@ class _Reader:
         for k, v in values.items():
             if v is not None:
                 self.vars[k] = ("index", str(v))
+        # equal-style values as evaluated since the last definition: a
+        # value depends on the other variables alone, and a deck's formulas
+        # name one another many times over
+        self.evaluated: dict[str, str] = {}
         self.refusal: Refusal | None = None
         self.depth = 0
+
+    def define(self, name: str, style: str, text: str) -> None:
+        self.vars[name] = (style, text)
+        self.evaluated.clear()
 
     # -- values
     def lookup(self, name: str) -> str:
@@ -201,7 +233,9 @@ class _Reader:
             raise Unknown(name)
         style, text = self.vars[name]
         if style == "equal":
-            return engine_format(evaluate(text, self.lookup))
+            if name not in self.evaluated:
+                self.evaluated[name] = engine_format(evaluate(text, self.lookup))
+            return self.evaluated[name]
         if style in ("index", "string"):
             return text
         raise Unknown(name)
@@ -261,31 +295,32 @@ class _Reader:
         name, style, rest = words[1], words[2], words[3] if len(words) > 3 else ""
         if style == "delete":
             self.vars.pop(name, None)
+            self.evaluated.clear()
             return
         if style == "index":
             if name not in self.vars:
                 try:
-                    self.vars[name] = ("index", self.substitute(rest.split()[0]))
+                    self.define(name, "index", self.substitute(rest.split()[0]))
                 except Unknown:
-                    self.vars[name] = ("unknown", "")
+                    self.define(name, "unknown", "")
             return
         try:
             text = self.substitute(rest.strip().strip('"').strip("'"))
         except Unknown:
-            self.vars[name] = ("unknown", "")
+            self.define(name, "unknown", "")
             return
         if style in ("equal", "string"):
-            self.vars[name] = (style, text)
+            self.define(name, style, text)
         else:                     # atom, loop, ...: a running engine's
-            self.vars[name] = ("unknown", "")
+            self.define(name, "unknown", "")
 
     def include(self, command: str) -> None:
         try:
-            target = Path(self.substitute(command.split()[1]))
+            target = decks.deck_file(Path(self.substitute(command.split()[1])))
         except Unknown:
             raise _Stop() from None
-        if target.is_file() and target.resolve().is_relative_to(decks.DECKS):
-            self.walk(target.resolve())
+        if target is not None:
+            self.walk(target)
 
     def jump(self, command: str) -> str | None:
         words = command.split()

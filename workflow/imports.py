@@ -32,8 +32,11 @@ def _module_name(path: Path) -> str:
     return ".".join(parts)
 
 
-def _imported(path: Path) -> set[str]:
-    """The module names an import statement of `path` may load."""
+@lru_cache(maxsize=None)
+def _imported(path: Path) -> frozenset[str]:
+    """The module names an import statement of `path` may load (each file
+    parsed once: the Snakefile asks for every figure's code, and the
+    figures share most of their modules)."""
     tree = ast.parse(path.read_text(), filename=str(path))
     here = _module_name(path)
     package = here if path.name == "__init__.py" else here.rpartition(".")[0]
@@ -51,7 +54,7 @@ def _imported(path: Path) -> set[str]:
             out.add(base)
             # `from pkg import mod` may name a submodule
             out |= {f"{base}.{alias.name}" for alias in node.names}
-    return out
+    return frozenset(out)
 
 
 @lru_cache(maxsize=None)

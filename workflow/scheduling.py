@@ -64,7 +64,8 @@ def chain_seconds(runs: dict[str, float]) -> dict[str, float]:
     for key in runs:
         scene, _, name = key.partition("/")
         try:
-            up = schema.parse(scene, name).upstream()
+            # names and values alone: the guards were walked when the run was made
+            up = schema.parse(scene, name, guarded=False).upstream(guarded=False)
         except (schema.ParameterError, KeyError, ValueError):
             continue
         if up is not None:

@@ -375,8 +375,21 @@ class Run:
     def make(cls, scene_name: str, params: dict | None = None, **kw) -> "Run":
         """The run of `scene_name` with these parameters: own inputs by
         name, the upstream run's by `bed.NAME`. Values equal to the defaults
-        are dropped, so that one run has one name."""
-        params = {**(params or {}), **kw}
+        are dropped, so that one run has one name. Checked against its
+        deck's guards and its upstream's (check_guards)."""
+        run = cls.resolved(scene_name, {**(params or {}), **kw})
+        if scene(scene_name).upstream:
+            run.upstream()        # checks the inherited values against its deck
+        run.check_guards()
+        return run
+
+    @classmethod
+    def resolved(cls, scene_name: str, params: dict) -> "Run":
+        """Run.make without the decks' guards: every input checked against
+        its declared range, the name made, but no guard walked. For what
+        needs a run's name and values alone (the schedule's chains of
+        recorded runs: walking every recorded run's guards cost seconds
+        before the first job started)."""
         s = scene(scene_name)
         own = {k: v for k, v in params.items() if not k.startswith(UPSTREAM_PREFIX)}
         up = {k[len(UPSTREAM_PREFIX):]: v for k, v in params.items()
@@ -422,9 +435,6 @@ class Run:
         run = cls(scene_name, given, upstream_given, values)
         if engine == HARD_ENGINE:
             check_hard(dict(given), run.np)
-        if s.upstream:
-            run.upstream()        # checks the inherited values against its deck
-        run.check_guards()
         return run
 
     def check_guards(self) -> None:
@@ -470,15 +480,17 @@ class Run:
         runner's own."""
         return {k: v for k, v in self.given if k not in RUNNER_INPUTS}
 
-    def upstream(self) -> "Run | None":
-        """The run this one starts from, or None."""
+    def upstream(self, guarded: bool = True) -> "Run | None":
+        """The run this one starts from, or None; `guarded` False: without
+        its deck's guards (Run.resolved)."""
         s = scene(self.scene)
         if not s.upstream:
             return None
         shared = {k: self.values[k] for k in s.inherit
                   if k in self.values and self.values[k] is not None}
         # a bed is the setting up of a measurement, never itself one that may fail
-        return Run.make(s.upstream, {**shared, **dict(self.upstream_given)})
+        params = {**shared, **dict(self.upstream_given)}
+        return Run.make(s.upstream, params) if guarded else Run.resolved(s.upstream, params)
 
     def params(self) -> dict:
         """What params.json records: the scene, its deck, every input's
@@ -534,11 +546,13 @@ def parse_name(name: str) -> dict[str, str]:
     return out
 
 
-def parse(scene_name: str, name: str) -> Run:
+def parse(scene_name: str, name: str, guarded: bool = True) -> Run:
     """The run named `name` of `scene_name`; refuses a name that is not the
     canonical spelling of its parameters (defaults spelled out, another
-    order or number format)."""
-    run = Run.make(scene_name, parse_name(name))
+    order or number format). `guarded` False: without the decks' guards
+    (Run.resolved)."""
+    params = parse_name(name)
+    run = Run.make(scene_name, params) if guarded else Run.resolved(scene_name, params)
     if run.name != name:
         raise ParameterError(f"run name {scene_name}/{name} is not canonical: "
                              f"the same run is {scene_name}/{run.name}")
