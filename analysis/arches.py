@@ -12,7 +12,8 @@ import heapq
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
+
+from . import structure
 
 TOUCH = 0.02  # disks closer than (1 + TOUCH) D, or within TOUCH D of the
               # floor, touch: a resting contact overlaps by ~1e-3 D
@@ -62,7 +63,7 @@ def find_arch(pos: np.ndarray, radius: np.ndarray, D: float, hole_lo: float,
     left, right = supports(p, r, D, hole_lo, hole_hi)
     if not left.any() or not right.any():
         return None
-    pairs = cKDTree(p).query_pairs((1 + TOUCH) * D, output_type="ndarray")
+    pairs = structure.pairs_within(p, (1 + TOUCH) * D)
     touching = np.hypot(*(p[pairs[:, 0]] - p[pairs[:, 1]]).T) \
         < r[pairs[:, 0]] + r[pairs[:, 1]] + TOUCH * D
     neighbours = [[] for _ in range(len(p))]

@@ -15,8 +15,8 @@ from functools import cached_property
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from .structure import pairs_within
 from .trajectory import Trajectory, DataError, read_text_dump
 
 IN_PLAY = 1  # the type of a disk in play
@@ -203,7 +203,7 @@ def fill_height(pos: np.ndarray, in_play: np.ndarray, D: float, width: float,
     p = pos[in_play]
     if len(p) < 2:
         return 0.0
-    pairs = cKDTree(p).query_pairs(touch or 1.05 * D, output_type="ndarray")
+    pairs = pairs_within(p, touch or 1.05 * D)
     resting = np.zeros(len(p), dtype=bool)
     resting[pairs.ravel()] = True
     edges = np.arange(0.0, width + 1e-12, bin_width * D)

@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 ROW = np.sqrt(3.0) / 2.0  # row spacing of the triangular lattice, in D
 COHERENCE = 0.9           # psi6 alignment of a solid bond
@@ -47,7 +46,16 @@ def neighbour_pairs(pos: np.ndarray, D: float, cutoff: float = 1.2) -> np.ndarra
     1.2 D takes the six touching neighbours of a triangular lattice and
     leaves out the next shell at sqrt(3) D.
     """
-    return cKDTree(pos).query_pairs(cutoff * D, output_type="ndarray")
+    return pairs_within(pos, cutoff * D)
+
+
+def pairs_within(pos: np.ndarray, distance: float) -> np.ndarray:
+    """(P, 2) index pairs of disks whose centres are closer than
+    `distance` [L] (a k-d tree's query)."""
+    # imported here: scipy.spatial takes 0.4 s to import, which every process
+    # importing analysis would pay (a run's summary, a figure), pairing or not
+    from scipy.spatial import cKDTree
+    return cKDTree(pos).query_pairs(distance, output_type="ndarray")
 
 
 def hexatic_order(pos: np.ndarray, D: float, cutoff: float = 1.2) -> np.ndarray:

@@ -12,9 +12,9 @@ Lengths in L, angles in degrees from the horizontal.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
-from numba import njit
 
 from .structure import close_packing_density
 
@@ -25,7 +25,15 @@ from .structure import close_packing_density
 KERNEL_REACH = 8.0
 
 
-@njit(cache=True)
+@lru_cache(maxsize=None)
+def _smear_compiled():
+    """_smear compiled (numba), on first use: a process that imports this
+    module without smearing (a speed-accuracy summary imports it through
+    analysis.vibration) does not load the compiler."""
+    from numba import njit
+    return njit(cache=True)(_smear)
+
+
 def _smear(px, py, x0, dx, nx, y0, dy, ny, s, reach):
     """sum over disks of exp(-r^2 / 2 s^2) on the grid x0 + i dx, y0 + j dy,
     each disk mirrored at y = 0, cut at `reach` [L]."""
@@ -64,8 +72,8 @@ def density_field(pos: np.ndarray, D: float, width: float, height: float,
     x = np.arange(0.5 * step, width, step)
     y = np.arange(0.5 * step, height, step)
     pos = np.ascontiguousarray(pos, dtype=float)
-    n = _smear(pos[:, 0], pos[:, 1], 0.5 * step, step, len(x), 0.5 * step, step, len(y),
-               s, KERNEL_REACH * s)
+    n = _smear_compiled()(pos[:, 0], pos[:, 1], 0.5 * step, step, len(x),
+                          0.5 * step, step, len(y), s, KERNEL_REACH * s)
     return x, y, n / (2 * np.pi * s**2) / close_packing_density(D)
 
 

@@ -8,8 +8,8 @@ precision and without unit conversion: the decks use reduced units
 """
 from __future__ import annotations
 
+import io
 import json
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -50,8 +50,6 @@ class Trajectory:
 
 # the columns decks/*/dump.in write, of which a Trajectory keeps these
 DUMP_COLUMNS = ("id", "type", "x", "y", "vx", "vy", "radius")
-# a number the compiled parser leaves to float(): its text up to a blank
-_TOKEN = re.compile(rb"\S+")
 
 
 def _frames(path: Path, lines: list[bytes]) -> tuple[int, list[str], np.ndarray]:
@@ -92,6 +90,45 @@ def _frames(path: Path, lines: list[bytes]) -> tuple[int, list[str], np.ndarray]
     return natoms, columns, np.array(steps, dtype=np.int64)
 
 
+def _atom_numbers(path: Path, lines: list[bytes], natoms: int, ncols: int,
+                  n_frames: int) -> np.ndarray:
+    """(frames, atoms, ncols): the numbers of every frame's atom lines (of
+    the dump's `lines`, as _frames checked them), read frame by frame by
+    numpy's compiled text reader, which reads each number as strtod does.
+    (Our own numba kernel read a loaded dump about 3 times faster, but
+    loading numba cost each process about a second, more than the few
+    dumps a summary or a figure reads take.) A line that is not ncols
+    finite numbers is refused with its line number."""
+    per_frame = 9 + natoms
+    data = np.empty((n_frames, natoms, ncols))
+    for k in range(n_frames if natoms else 0):      # frames of no atom: nothing to read
+        first = k * per_frame + 9                   # the frame's first atom line
+        atom_lines = lines[first:first + natoms]
+        try:
+            rows = np.loadtxt(io.BytesIO(b"\n".join(atom_lines)), comments=None, ndmin=2)
+        except ValueError:
+            rows = None
+        if rows is None or rows.shape != (natoms, ncols) or not np.isfinite(rows).all():
+            raise DataError(_bad_line(path, atom_lines, first, ncols))
+        data[k] = rows
+    return data
+
+
+def _bad_line(path: Path, atom_lines: list[bytes], first: int, ncols: int) -> str:
+    """Which of a frame's atom lines (from the dump's line index `first`)
+    is not ncols finite numbers."""
+    for k, line in enumerate(atom_lines):
+        words = line.split()
+        try:
+            ok = len(words) == ncols and all(np.isfinite(float(w)) for w in words)
+        except ValueError:
+            ok = False
+        if not ok:
+            return (f"{path}: line {first + k + 1}: not {ncols} numbers "
+                    f"({line[:60].decode(errors='replace')!r})")
+    return f"{path}: line {first + 1}: the atom lines from here are not {ncols} numbers each"
+
+
 def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
     """Read a whole dump written by decks/*/dump.in into memory, in double
     precision, positions in box coordinates. Row i of every frame is the
@@ -102,26 +139,9 @@ def read_dump(path: str | Path, same_disks: bool = True) -> Trajectory:
     if not path.is_file():
         raise DataError(f"{path}: missing trajectory file")
     raw = path.read_bytes()
-    natoms, columns, steps = _frames(path, raw.split(b"\n"))
-    n_frames = len(steps)
-    # compiled (numba): imported here, so that reading a run's record
-    # (the runner, every job) does not pay for loading the compiler
-    from .dump_numbers import parse_atoms
-    data = np.empty((n_frames, natoms, len(columns)))
-    buf = np.frombuffer(raw, dtype=np.uint8)
-    hard = np.empty((1024, 2), dtype=np.int64)
-    bad, n_hard = parse_atoms(buf, len(columns), data, hard)
-    if n_hard > len(hard):
-        hard = np.empty((n_hard, 2), dtype=np.int64)
-        bad, n_hard = parse_atoms(buf, len(columns), data, hard)
-    if bad >= 0:
-        start = raw.rfind(b"\n", 0, bad) + 1
-        text = raw[start:bad + 20].decode(errors="replace")
-        raise DataError(f"{path}: line {raw[:bad].count(10) + 1}: "
-                        f"not {len(columns)} numbers ({text!r})")
-    flat = data.reshape(-1)
-    for k, start in hard[:n_hard]:
-        flat[k] = float(_TOKEN.match(raw, start).group())
+    lines = raw.split(b"\n")
+    natoms, columns, steps = _frames(path, lines)
+    data = _atom_numbers(path, lines, natoms, len(columns), len(steps))
     col = {name: data[:, :, columns.index(name)] for name in DUMP_COLUMNS}
     frame_ids = col["id"].astype(np.int64)
     if same_disks and np.any(frame_ids != frame_ids[0]):

@@ -117,3 +117,35 @@ def test_a_dump_whose_frames_differ_in_order_or_columns_is_refused(tmp_path):
                columns="id type x y z vx vy vz")
     with pytest.raises(trajectory.DataError, match="with id, type, x, y, vx, vy, radius"):
         trajectory.read_dump(tmp_path / "traj.dump")
+
+
+def test_reading_a_run_loads_no_compiler(collision_run):
+    """A run's summary or a figure imports analysis and reads dumps in a
+    process of its own, hundreds of them per tier: reading a dump and
+    importing the modules the summaries use load neither numba (a second
+    per process, to start its compiler) nor scipy.spatial (0.4 s), which
+    only the analyses that smear or pair disks load, when they do."""
+    import subprocess
+    import sys
+
+    from conftest import REPO
+    code = ("import sys\n"
+            "from analysis import speed_accuracy, stability, trajectory, hopper, arches\n"
+            f"trajectory.load_run({str(collision_run)!r})\n"
+            "print(sorted(m for m in ('numba', 'scipy.spatial') if m in sys.modules))\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
+    # and the pairing does load it, on use
+    from analysis import structure
+    pairs = structure.pairs_within(np.array([[0.0, 0.0], [0.5, 0.0], [2.0, 0.0]]), 1.0)
+    assert pairs.tolist() == [[0, 1]]
+
+
+def test_a_dump_of_no_disks_reads_as_none(tmp_path):
+    """Frames that hold no atom (a box emptied of disks) read as frames of
+    no disk, not as malformed lines."""
+    write_dump(tmp_path / "traj.dump", [[], []])
+    traj = trajectory.read_dump(tmp_path / "traj.dump")
+    assert traj.n_frames == 2 and traj.n_atoms == 0 and traj.pos.shape == (2, 0, 2)
