@@ -89,14 +89,13 @@ def test_conservation(discharge, engine):
 
 def test_parked_disks_stay_where_they_were_parked_at_rest(discharge):
     """LAMMPS integrates the disks in play only (decks/lammps/moving_group.in):
-    a parked disk sits at y_park = -0.3 L + D with no velocity in every
+    a parked disk sits at the deck's y_park with no velocity in every
     frame after its parking (integrated with its force zeroed, it had
     drifted by half a step of gravity at the start of every chunk)."""
     run = discharge("lammps")
     parked = run.traj.types == hopper.PARKED
     assert parked.sum() > 1000
-    y_park = -0.3 * run.scene["L"] + run.model["D"]
-    assert np.allclose(run.traj.pos[..., 1][parked], y_park, rtol=0.0, atol=1e-12)
+    assert np.allclose(run.traj.pos[..., 1][parked], run.scene["y_park"], rtol=0.0, atol=1e-12)
     assert np.all(run.traj.vel[parked] == 0.0)
 
 
