@@ -515,8 +515,10 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
         outcome = _launch(deck, rundir, engine, np_ranks, variables, echo, resumed)
         if outcome.failure(deck, engine, rundir) and not record_failure:
             raise RunError(outcome.failure(deck, engine, rundir))
+        # read once: done.json records the peaks of a failed run too
+        outcome.peaks = overlap_peaks(rundir)
         breach = None if outcome.failure(deck, engine, rundir) else \
-            breach_failure(overlap_peaks(rundir))
+            breach_failure(outcome.peaks)
         if breach and not record_failure:
             raise RunError(f"{rundir}: {breach}")
         outcome.breach = breach
@@ -571,6 +573,7 @@ class Outcome:
     command: list = field(default_factory=list)
     refused: str | None = None
     breach: str | None = None
+    peaks: dict | None = None       # overlap_peaks of its run directory
 
     def failure(self, deck: Path, engine: str, rundir: Path) -> str | None:
         """The failure's one-paragraph description, or None."""
@@ -726,8 +729,7 @@ def finish(rundir, deck, engine, np_ranks, variables, resumed, outcome: Outcome)
     failure = outcome.failure(deck, engine, rundir)
     if failure:
         record["failed"] = failure
-    peaks = overlap_peaks(rundir) if not outcome.refused else None
-    record["peak_overlap"] = peaks
+    record["peak_overlap"] = outcome.peaks
     guard = outcome.refused or refusal(outcome.errors)
     if guard:
         record["refused"] = guard
