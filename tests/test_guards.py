@@ -2,6 +2,8 @@
 its valid values: by the parameter schema (workflow.schema, from the decks'
 annotations) before an engine starts, and by the decks' own guards when an
 engine is started on a deck by hand."""
+import subprocess
+
 import pytest
 
 from conftest import ENGINES, REPO, make_run, runner
@@ -151,3 +153,42 @@ def test_a_resolved_run_skips_the_guards_alone():
     resolved = schema.parse("hopper", "a~7_bed.seed~49979687", guarded=False)
     assert (resolved, resolved.values) == (made, made.values)
     assert resolved.upstream(guarded=False) == made.upstream()
+
+
+# one disk in a 2D box, integrated as the scenes integrate theirs, then set
+# moving along z at vz: no scene's input can do that
+OFF_PLANE_DECK = """
+units           lj
+dimension       2
+atom_style      sphere
+region          box block 0 1 0 1 -0.5 0.5
+create_box      1 box
+create_atoms    1 single 0.5 0.5 0.0
+set             atom 1 diameter 0.1 density 1.0
+variable        spin index 0
+variable        integrate_group index all
+include         ${decks}/lammps/integrate.in
+set             atom 1 vz ${vz}
+timestep        0.001
+run             1500
+"""
+
+
+def test_a_disk_off_the_plane_stops_the_run(tmp_path):
+    """LAMMPS keeps the disks in the xy plane without fix enforce2d (no
+    force leaves it; decks/lammps/integrate.in), checked every 1000 steps:
+    a disk moving along z stops the run at step 1000, naming the check; the
+    same disk at vz = 0 runs to the end."""
+    deck = tmp_path / "off_plane.in"
+    deck.write_text(OFF_PLANE_DECK)
+    outcome = {}
+    for vz in ("0.01", "0"):
+        cmd, env = runner.engine_command("lammps", 1, deck, {"vz": vz})
+        out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True,
+                             text=True, timeout=60)
+        outcome[vz] = (out.returncode, out.stdout + out.stderr)
+    status, text = outcome["0.01"]
+    assert status != 0
+    assert "Fix halt condition for fix-id disks_left_the_xy_plane met on step 1000" in text
+    status, text = outcome["0"]
+    assert status == 0 and "for 1500 steps" in text, text[-2000:]
