@@ -92,12 +92,14 @@ def settled_bed(shared_scene):
 @pytest.fixture
 def raw_engine(tmp_path):
     """raw_engine(deck, engine, cwd=None, **variables) -> (exit status,
-    output): the engine started on a deck as a user would start it by hand,
+    output): the engine started on a deck (a name under decks/, or a path
+    of a deck written by the test) as a user would start it by hand,
     with none of the runner's checks, to test the decks' own guards; in
     this test's directory, or in `cwd` (made here) to keep runs apart."""
     def _raw(deck, engine, cwd=None, **variables):
         if cwd is not None:
             cwd.mkdir(parents=True)
+        # an absolute path stays itself under the join
         cmd, env = runner.engine_command(engine, 1, REPO / "decks" / deck,
                                          {k: str(v) for k, v in variables.items()})
         out = subprocess.run(cmd, cwd=cwd or tmp_path, env=env, capture_output=True,

@@ -2,8 +2,6 @@
 its valid values: by the parameter schema (workflow.schema, from the decks'
 annotations) before an engine starts, and by the decks' own guards when an
 engine is started on a deck by hand."""
-import subprocess
-
 import pytest
 
 from conftest import ENGINES, REPO, make_run, runner
@@ -116,23 +114,19 @@ FORMULAS = ["20-floor(20)", "-2^2", "2^3^2", "2*-3+1", "-(3-5)*2", "7 % 3 - 1",
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_formulas_read_as_the_engines_read_them(tmp_path, engine):
+def test_formulas_read_as_the_engines_read_them(tmp_path, raw_engine, engine):
     """workflow.guards evaluates equal-style formulas (a formula read once
     into a tree, then evaluated) to the value each engine gives them, to
     its 15 printed digits: the guards judged before an engine starts are
     the decks' own."""
-    import subprocess
-
     from workflow import guards
     deck = tmp_path / "formulas.in"
     deck.write_text("".join(f"variable f{k} equal \"{f}\"\nprint \"FORMULA {k} ${{f{k}}}\"\n"
                             for k, f in enumerate(FORMULAS)))
-    cmd, env = runner.engine_command(engine, 1, deck, {})
-    out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True,
-                         timeout=120)
-    printed = {int(w[1]): w[2] for w in (line.split() for line in out.stdout.splitlines())
+    _, out = raw_engine(deck, engine)
+    printed = {int(w[1]): w[2] for w in (line.split() for line in out.splitlines())
                if len(w) == 3 and w[0] == "FORMULA"}
-    assert sorted(printed) == list(range(len(FORMULAS))), out.stdout[-2000:]
+    assert sorted(printed) == list(range(len(FORMULAS))), out[-2000:]
     for k, formula in enumerate(FORMULAS):
         ours = guards.engine_format(guards.evaluate(formula, lambda name: None))
         assert float(ours) == float(printed[k]), (formula, ours, printed[k])
@@ -174,21 +168,15 @@ run             1500
 """
 
 
-def test_a_disk_off_the_plane_stops_the_run(tmp_path):
+def test_a_disk_off_the_plane_stops_the_run(tmp_path, raw_engine):
     """LAMMPS keeps the disks in the xy plane without fix enforce2d (no
     force leaves it; decks/lammps/integrate.in), checked every 1000 steps:
     a disk moving along z stops the run at step 1000, naming the check; the
     same disk at vz = 0 runs to the end."""
     deck = tmp_path / "off_plane.in"
     deck.write_text(OFF_PLANE_DECK)
-    outcome = {}
-    for vz in ("0.01", "0"):
-        cmd, env = runner.engine_command("lammps", 1, deck, {"vz": vz})
-        out = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True,
-                             text=True, timeout=60)
-        outcome[vz] = (out.returncode, out.stdout + out.stderr)
-    status, text = outcome["0.01"]
+    status, text = raw_engine(deck, "lammps", vz=0.01)
     assert status != 0
     assert "Fix halt condition for fix-id disks_left_the_xy_plane met on step 1000" in text
-    status, text = outcome["0"]
+    status, text = raw_engine(deck, "lammps", vz=0)
     assert status == 0 and "for 1500 steps" in text, text[-2000:]
