@@ -83,3 +83,35 @@ def shifts(default: dict, variant: dict, level: float = 0.95) -> dict:
             "resolved": sum(r["resolved"] for r in rows),
             "resolved_familywise": sum(r["resolved_familywise"] for r in rows),
             "single_seed": single}
+
+
+def most_seeds(figure: dict) -> int:
+    """The most seeds any ensemble of a figure JSON holds (0 for none)."""
+    return max((ens["n_seeds"] for _, ens in ensembles(figure)), default=0)
+
+
+def setting_pairs(figs: dict, stem: str, setting: str, value: str | None = None) -> list[dict]:
+    """The builds of figure `stem` that differ in `setting` alone, one at
+    `value` (None: at any value), the other without it. figs is {key:
+    JSON} of every figure JSON: the default build under `stem`, a variant
+    under "stem/VARIANT" with its settings (text, as given) in its
+    "settings". One pair for each variant that has the setting and whose
+    other settings name a build (the default where it has none):
+    [{"default": key, "variant": key, "value": the setting's, "settings":
+    the pair's other settings, "seeds": the fewer of the two builds'
+    largest ensembles' seeds}], the most seeds first."""
+    by_settings = {}
+    for key, data in figs.items():
+        if key == stem or key.startswith(stem + "/"):
+            by_settings[tuple(sorted((data.get("settings") or {}).items()))] = key
+    out = []
+    for settings, key in by_settings.items():
+        given = dict(settings)
+        if setting not in given or (value is not None and given[setting] != value):
+            continue
+        at = given.pop(setting)
+        base = by_settings.get(tuple(sorted(given.items())))
+        if base is not None:
+            out.append({"default": base, "variant": key, "settings": given, "value": at,
+                        "seeds": min(most_seeds(figs[base]), most_seeds(figs[key]))})
+    return sorted(out, key=lambda p: -p["seeds"])

@@ -48,6 +48,10 @@ def path_of(stem: str | Path, suffix: str) -> Path:
 variant_settings: dict[str, str] = {}
 
 
+# the size of a variant's settings in its picture [pt]
+VARIANT_FONT = 8
+
+
 def save(fig, stem: str | Path, data: dict) -> None:
     """Save fig as STEM.png and data as STEM.json (write, then rename),
     with the variant's `settings` when it has any, in the JSON and in the
@@ -57,7 +61,14 @@ def save(fig, stem: str | Path, data: dict) -> None:
         data = {**data, "settings": dict(variant_settings)}
         fig.text(0.998, 0.002, "variant: " + ", ".join(f"{k} = {v}" for k, v
                                                        in sorted(variant_settings.items())),
-                 ha="right", va="bottom", fontsize=8, color="0.3")
+                 ha="right", va="bottom", fontsize=VARIANT_FONT, color="0.3")
+        # a strip of one line at the bottom for it, the axes and their
+        # labels above it (a long list of settings ran across them)
+        from matplotlib.layout_engine import ConstrainedLayoutEngine
+        engine = fig.get_layout_engine()
+        if isinstance(engine, ConstrainedLayoutEngine):
+            strip = 1.6 * VARIANT_FONT / 72 / fig.get_figheight()
+            engine.set(rect=(0, strip, 1, 1 - strip))
     stem.parent.mkdir(parents=True, exist_ok=True)
     tmp_json = stem.with_name(f".{stem.name}.json.tmp{os.getpid()}")
     tmp_png = stem.with_name(f".{stem.name}.png.tmp{os.getpid()}")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from analysis.figure_shift import ensembles, path_name, shifts
+from analysis.figure_shift import ensembles, path_name, setting_pairs, shifts
 from analysis.results import ensemble
 
 
@@ -56,3 +56,24 @@ def test_figures_of_different_plans_are_refused():
     del other["moving"]
     with pytest.raises(ValueError, match="moving/floor"):
         shifts(figure([1, 2, 3], [1, 2, 3]), other)
+
+
+def test_a_setting_is_paired_with_the_build_that_lacks_it_the_widest_first():
+    three, five = figure([1, 2, 3], [1, 2, 3]), figure([1, 2, 3, 4, 5], [1, 2, 3, 4, 5])
+    seeds = {"seeds": "1 2 3 4 5"}
+    figs = {"fig6": three,
+            "fig6/soft": {**three, "settings": {"overlap_tol": "0.1"}},
+            "fig6/wide": {**five, "settings": seeds},
+            "fig6/wide_soft": {**five, "settings": {**seeds, "overlap_tol": "0.1"}},
+            # a variant without its sibling at the default spring pairs with nothing
+            "fig6/lone": {**five, "settings": {"holes": "7", "overlap_tol": "0.1"}},
+            "fig6/stiff": {**three, "settings": {"overlap_tol": "0.01"}},
+            "fig7/soft": {**five, "settings": {"overlap_tol": "0.1"}}}
+    pairs = setting_pairs(figs, "fig6", "overlap_tol", "0.1")
+    assert [(p["default"], p["variant"], p["seeds"]) for p in pairs] == [
+        ("fig6/wide", "fig6/wide_soft", 5), ("fig6", "fig6/soft", 3)]
+    assert pairs[0]["settings"] == seeds
+    assert setting_pairs(figs, "fig6", "overlap_tol", "0.3") == []
+    every = setting_pairs(figs, "fig6", "overlap_tol")
+    assert sorted((p["value"], p["variant"]) for p in every) == [
+        ("0.01", "fig6/stiff"), ("0.1", "fig6/soft"), ("0.1", "fig6/wide_soft")]
