@@ -115,3 +115,16 @@ def setting_pairs(figs: dict, stem: str, setting: str, value: str | None = None)
             out.append({"default": base, "variant": key, "settings": given, "value": at,
                         "seeds": min(most_seeds(figs[base]), most_seeds(figs[key]))})
     return sorted(out, key=lambda p: -p["seeds"])
+
+
+def pairs_below(figs: dict, stem: str, setting: str, limit: float,
+                settings: dict | None = None) -> list[dict]:
+    """The pairs of setting_pairs whose value (a number as text) lies
+    below `limit` (a stiffer spring: overlap_tol below the deck's), of one
+    set of other settings: `settings`, or where that is None those of the
+    widest such pair; the value nearest the limit first."""
+    below = [p for p in setting_pairs(figs, stem, setting) if float(p["value"]) < limit]
+    if settings is None and below:
+        settings = below[0]["settings"]
+    return sorted((p for p in below if p["settings"] == settings),
+                  key=lambda p: -float(p["value"]))

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from analysis.figure_shift import ensembles, path_name, setting_pairs, shifts
+from analysis.figure_shift import ensembles, pairs_below, path_name, setting_pairs, shifts
 from analysis.results import ensemble
 
 
@@ -77,3 +77,18 @@ def test_a_setting_is_paired_with_the_build_that_lacks_it_the_widest_first():
     every = setting_pairs(figs, "fig6", "overlap_tol")
     assert sorted((p["value"], p["variant"]) for p in every) == [
         ("0.01", "fig6/stiff"), ("0.1", "fig6/soft"), ("0.1", "fig6/wide_soft")]
+
+
+def test_the_stiffer_springs_come_nearest_the_deck_first_of_one_seed_set():
+    three, five = figure([1, 2, 3], [1, 2, 3]), figure([1, 2, 3, 4, 5], [1, 2, 3, 4, 5])
+    seeds = {"seeds": "1 2 3 4 5"}
+    figs = {"fig7": three, "fig7/wide": {**five, "settings": seeds},
+            "fig7/stiff3": {**three, "settings": {"overlap_tol": "0.01"}}}
+    for tol in ("0.00316", "0.01", "0.1"):
+        figs[f"fig7/wide_{tol}"] = {**five, "settings": {**seeds, "overlap_tol": tol}}
+    # the widest seed set's, 0.1 (softer than the deck's 0.0316) left out
+    assert [p["variant"] for p in pairs_below(figs, "fig7", "overlap_tol", 0.0316)] == [
+        "fig7/wide_0.01", "fig7/wide_0.00316"]
+    assert [p["variant"] for p in pairs_below(figs, "fig7", "overlap_tol", 0.0316, {})] == [
+        "fig7/stiff3"]
+    assert pairs_below(figs, "fig7", "overlap_tol", 0.001) == []

@@ -34,7 +34,7 @@ import jinja2
 
 from analysis.beverloo import paired_differences as beverloo_paired_differences
 from analysis.beverloo import rate_ratios as beverloo_rate_ratios
-from analysis.figure_shift import setting_pairs
+from analysis.figure_shift import pairs_below, setting_pairs
 from analysis.figure_shift import shifts as figure_shifts
 from analysis.results import coverage_factor
 from workflow import figures, probes, schema
@@ -134,7 +134,8 @@ def environment(fig: dict | None = None) -> jinja2.Environment:
                        deck_guards=deck_guards, overlap_slack=run.OVERLAP_SLACK, t95=t95,
                        z95=z95(), beverloo_rate_ratios=beverloo_rate_ratios,
                        beverloo_paired_differences=beverloo_paired_differences,
-                       figure_shifts=figure_shifts, setting_pairs=setting_pairs)
+                       figure_shifts=figure_shifts, setting_pairs=setting_pairs,
+                       pairs_below=pairs_below)
     return env
 
 
