@@ -82,9 +82,9 @@ def vibrate_numbers(d: Path) -> dict:
     key = regime_key(trajectory.read_run(d)["inputs"])
     count = paper.VIBRATED_COLLISIONS[key]
     s, traj, model, scene = vibration.load(d)
-    rate = vibration.window_collision_rate(d)
+    rate, n_bed = vibration.window_collision_rate(d, traj, s["floor_y"], model["D"])
     t_count, T_at = vibration.at_collision_count(s["t"], s["temperature"], float(scene["omega"]),
-                                                 count, traj.n_atoms, rate)
+                                                 count, n_bed, rate)
     out = {f"expansion_{key}": (s["expansion"], None), f"rate_{key}": (rate, None),
            f"T_{count}_{key}": (T_at, None), f"T_initial_{key}": (s["T_initial"], None),
            f"t_count_{key}": (t_count, None)}

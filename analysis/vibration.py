@@ -208,9 +208,10 @@ def collision_events_rate(pair_frames: list[np.ndarray], frame_dt: float,
     return float(2.0 * begun.sum() / (n_disks * span)) if span > 0 else float("nan")
 
 
-def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int]:
-    """(pair frames, time between frames [T], disks) of a vibrate.in run with
-    a contacts window (contacts.dump, the VIBRATE CONTACTS line)."""
+def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int, int]:
+    """(pair frames, time between frames [T], disks, step of the first
+    frame) of a vibrate.in run with a contacts window (contacts.dump, the
+    VIBRATE CONTACTS line)."""
     from . import trajectory
     rundir = Path(rundir)
     info = trajectory.read_printed(rundir, "VIBRATE CONTACTS")
@@ -221,28 +222,61 @@ def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int
         raise trajectory.DataError(f"{rundir / 'contacts.dump'}: expected two id columns")
     ids = np.stack([dump[cols[0]], dump[cols[1]]], axis=1)
     frames = [ids[dump.frame == k] for k in range(dump.n_frames)]
-    return frames, info["every"] * info["dt"], int(info["n_disks"])
+    first = int(dump.steps[0]) if dump.n_frames else 0
+    return frames, info["every"] * info["dt"], int(info["n_disks"]), first
 
 
-def window_collision_rate(rundir: str | Path) -> float:
-    """Disk-disk collisions per disk per unit time [1/T] over a vibrate.in
-    run's last contacts_window, counted as the paper counts them, as
-    events: soft disks, the contacts that begin (contacts.dump); hard disks
-    (edmd), the collisions the engine counted over the window (its VIBRATE
-    COLLISIONS line)."""
+def fallen_ids(traj, floor_y: np.ndarray, D: float, before_step: int) -> np.ndarray:
+    """Ids of the disks that have left the bed through the floor's hole by
+    `before_step`: in the last trajectory frame at or before it, those
+    whose centre lies R = D/2 or more below the floor (floor_y: its height
+    in each frame [L]), the complement of the bed `summary` takes. Empty
+    for a floor without a hole."""
+    k = max(int(np.searchsorted(traj.steps, before_step, side="right")) - 1, 0)
+    return traj.frame_ids[k][traj.pos[k][:, 1] <= floor_y[k] - 0.5 * D]
+
+
+def bed_pairs(pair_frames: list[np.ndarray], out: np.ndarray) -> list[np.ndarray]:
+    """Each frame's pairs between disks of the bed: those with neither disk
+    among the ids `out` (fallen through the floor's hole: fallen_ids)."""
+    out = np.asarray(out, dtype=np.int64)
+    kept = []
+    for pairs in pair_frames:
+        pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+        kept.append(pairs[~np.isin(pairs, out).any(axis=1)])
+    return kept
+
+
+def window_collision_rate(rundir: str | Path, traj=None, floor_y=None,
+                          D: float | None = None) -> tuple[float, int]:
+    """(disk-disk collisions per disk of the bed per unit time [1/T], the
+    bed's disks) over a vibrate.in run's last contacts_window, counted as
+    the paper counts them, as events. Soft disks: the contacts that begin
+    (contacts.dump) between disks of the bed, over the bed's disks, given
+    the run's trajectory, the floor's height in each frame and D [L]: the
+    disks that fell through a floor's hole by the window's start
+    (fallen_ids) lie on the catch floor below, and their contacts there and
+    their number would otherwise be counted as the bed's. Without them,
+    every disk. Hard disks (edmd): the collisions the engine counted over
+    the window among the disks in play at its start, over their number (its
+    VIBRATE COLLISIONS line; a disk fallen through the hole has left play)."""
     from . import trajectory
     if trajectory.read_printed(rundir, "CONTACT MODEL").get("hard"):
         c = trajectory.read_printed(rundir, "VIBRATE COLLISIONS")
-        return float(2.0 * c["disk_disk"] / (c["n_disks"] * c["window"]))
-    frames, frame_dt, n = read_contact_pairs(rundir)
-    return collision_events_rate(frames, frame_dt, n)
+        return float(2.0 * c["disk_disk"] / (c["n_disks"] * c["window"])), int(c["n_disks"])
+    frames, frame_dt, n, first = read_contact_pairs(rundir)
+    if traj is not None:
+        out = fallen_ids(traj, floor_y, D, first)
+        frames, n = bed_pairs(frames, out), n - len(out)
+    return collision_events_rate(frames, frame_dt, n), n
 
 
 def collision_rate(contacts: np.ndarray, model: dict) -> np.ndarray:
     """Disk-disk collisions per disk per unit time [1/T] from vibrate.txt's
     contacts column. Soft disks: the column is the mean number of contacts
-    a disk has, and a binary collision keeps a disk in contact for tc_dd,
-    so the fraction of time in contact, z, equals rate * tc (enduring
+    a disk of the bed has (the disks above the floor: decks/vibrate.in),
+    and a binary collision keeps a disk in contact for tc_dd, so the
+    fraction of time in contact, z, equals rate * tc (enduring
     contacts count as collisions too, so in a bed at rest this is an upper
     bound, not a rate). Hard disks (edmd, `hard 1` in its CONTACT MODEL
     line) touch for no time: edmd counts the collisions themselves and its

@@ -71,7 +71,6 @@ EV_UNDER = -5        # the floor y = 0 from below (beside a hole)
 EV_LID = -6
 EV_CORNER_LO = -7
 EV_CORNER_HI = -8
-EV_CATCH = -9
 EV_EXIT = -10
 EV_XM = -11
 EV_XP = -12
@@ -81,15 +80,15 @@ EV_RECHECK = -15
 
 # float parameters P
 P_LX, P_LY, P_G, P_E, P_ET, P_ETW, P_TC = 0, 1, 2, 3, 4, 5, 6
-P_HLO, P_HHI, P_CATCH, P_EXIT, P_A, P_OM, P_VFMIN = 7, 8, 9, 10, 11, 12, 13
-P_CDT, P_GX0, P_GY0, P_CW, P_CH, P_HORIZON = 14, 15, 16, 17, 18, 19
+P_HLO, P_HHI, P_EXIT, P_A, P_OM, P_VFMIN = 7, 8, 9, 10, 11, 12
+P_CDT, P_GX0, P_GY0, P_CW, P_CH, P_HORIZON = 13, 14, 15, 16, 17, 18
 # the side walls stand P_SC outside x = 0 and x = P_LX (Box.side_clearance)
-P_SC = 20
-NP_ = 21
+P_SC = 19
+NP_ = 20
 # int parameters IP
-IP_PERIODIC, IP_FLOOR, IP_HOLE, IP_LID, IP_SIDES, IP_CATCH, IP_EXIT = 0, 1, 2, 3, 4, 5, 6
-IP_NX, IP_NY, IP_CAP, IP_CN = 7, 8, 9, 10
-NIP = 11
+IP_PERIODIC, IP_FLOOR, IP_HOLE, IP_LID, IP_SIDES, IP_EXIT = 0, 1, 2, 3, 4, 5
+IP_NX, IP_NY, IP_CAP, IP_CN = 6, 7, 8, 9
+NIP = 10
 FLOOR_NONE, FLOOR_FIXED, FLOOR_KICK, FLOOR_MOVING = 0, 1, 2, 3
 
 # counters C (int64)
@@ -492,12 +491,6 @@ def predict(i, t, S, I, EVT, EVK, EVC, heap, hpos, cell_n, cell_m, P, IP):
             if t + s < best:
                 best = t + s
                 bk = EV_FLOOR if found == 1 else EV_RECHECK
-    if IP[IP_CATCH] != 0:
-        h = y - r - P[P_CATCH]
-        s = fall_time(h if h > 0.0 else 0.0, vy, g)
-        if t + s < best:
-            best = t + s
-            bk = EV_CATCH
     if IP[IP_EXIT] != 0:
         h = y - P[P_EXIT]
         s = fall_time(h if h > 0.0 else 0.0, vy, g)
@@ -651,7 +644,7 @@ def collide_wall(S, I, i, t, code, P, IP, C, F):
         nx, ny = 1.0, 0.0
     elif code == EV_RIGHT:
         nx, ny = -1.0, 0.0
-    elif code == EV_FLOOR or code == EV_CATCH:
+    elif code == EV_FLOOR:
         nx, ny = 0.0, 1.0
     elif code == EV_UNDER or code == EV_LID:
         nx, ny = 0.0, -1.0

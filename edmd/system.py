@@ -10,10 +10,10 @@ Units: lengths [L], times [T], masses [M] (the scenes use L = m = kT = 1).
 Geometry (`Box`): side walls at x = 0 and x = width, the floor y = 0 (none,
 fixed, the paper's stationary vibrated floor, or the moving floor
 A (1 - cos omega t)), optionally with a centred hole [hole_lo, hole_hi]
-whose edges are fixed points (corners), a lid at y = lid, a catch floor at
-y = catch_y below the hole, an exit plane y = exit_y below which a disk
-leaves play (logged in the exit buffer, then inactive). Or a periodic box
-width x height without walls and gravity.
+whose edges are fixed points (corners), a lid at y = lid, an exit plane
+y = exit_y below the hole below which a disk leaves play (logged in the
+exit buffer, then inactive). Or a periodic box width x height without
+walls and gravity.
 """
 from __future__ import annotations
 
@@ -43,7 +43,6 @@ class Box:
     floor: str = "fixed"
     sides: bool = True
     hole: tuple | None = None
-    catch_y: float | None = None
     exit_y: float | None = None
     A: float = 0.0
     omega: float = 0.0
@@ -87,7 +86,7 @@ STATUS = {K.ST_OK: "ok", K.ST_COLLAPSE: "collapse", K.ST_BUDGET: "budget",
 WALL_NAMES = {K.EV_LEFT: "the left wall", K.EV_RIGHT: "the right wall",
               K.EV_FLOOR: "the floor", K.EV_UNDER: "the floor (from below)",
               K.EV_LID: "the lid", K.EV_CORNER_LO: "the hole's left corner",
-              K.EV_CORNER_HI: "the hole's right corner", K.EV_CATCH: "the catch floor"}
+              K.EV_CORNER_HI: "the hole's right corner"}
 
 
 class System:
@@ -153,9 +152,6 @@ class System:
         if b.hole is not None:
             IP[K.IP_HOLE] = 1
             P[K.P_HLO], P[K.P_HHI] = b.hole
-        if b.catch_y is not None:
-            IP[K.IP_CATCH] = 1
-            P[K.P_CATCH] = b.catch_y
         if b.exit_y is not None:
             IP[K.IP_EXIT] = 1
             P[K.P_EXIT] = b.exit_y
@@ -328,8 +324,6 @@ class System:
                 dx = np.where(x < lo, 0.0, np.where(x > hi, 0.0, np.minimum(x - lo, hi - x)))
                 dist = np.hypot(dx, yy)
                 worst.append(np.max(np.where(np.abs(yy) < r, r - dist, -np.inf)))
-        if b.catch_y is not None:
-            worst.append(np.max(r - (y - b.catch_y)))
         worst = float(max(worst))
         return worst if np.isfinite(worst) else NO_OVERLAP
 

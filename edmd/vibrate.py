@@ -14,15 +14,21 @@ amplitude A = A_D*D and angular frequency omega:
                       the cosine by conservative advancement, edmd.kernel).
 
 With a > 0 (stationary floor only) the floor has a centred hole of a*D
-(corners at its edges) and the disks that fall through land on a catch
-floor at y = -0.3 L (vibrate.txt's n_below_floor counts the disks below
-y = -D/2). kT_start > 0 gives the bed Maxwellian velocities at t = 0.
+(corners at its edges) and a disk that falls through leaves play at the
+hopper's exit plane (edmd.hopper.hole_geometry's exit_y), as a hopper's
+exits do, written at rest under the floor (vibrate.txt's n_below_floor
+counts the disks below y = -D/2): it is no longer the bed's, and the
+collision rates are per disk in play (the soft decks keep such disks on a
+catch floor and count the bed's alone). kT_start > 0 gives the bed
+Maxwellian velocities at t = 0.
 
 Outputs: traj.dump, vibrate.txt (t, floor_y, floor_vy, ke_per_disk, y_cm,
 contacts_per_disk, n_below_floor; contacts_per_disk is, for edmd, the
-disk-disk collisions per disk per unit time over the preceding frame
-interval, 2 dN_dd / (N dt)), overlap.txt, events.txt; screen lines CONTACT
-MODEL, VIBRATE PARAMETERS, VIBRATE FLOOR.
+disk-disk collisions per disk in play per unit time over the preceding
+frame interval, 2 dN_dd / (N dt)), overlap.txt, events.txt; screen lines
+CONTACT MODEL, VIBRATE PARAMETERS, VIBRATE FLOOR, and with contacts_window
+VIBRATE COLLISIONS (the window's disk-disk collisions, n_disks the disks in
+play at its start).
 """
 from __future__ import annotations
 
@@ -65,10 +71,11 @@ def run(v: dict) -> int:
     if v["kT_start"] > 0.0:
         rng = np.random.default_rng(v["kT_start_seed"])
         vel = rng.normal(0.0, 1.0, (n, 2)) * np.sqrt(v["kT_start"] / mass)[:, None]
-    catch_y = -0.3 * L if hole else None
+    exit_y = geo["exit_y"] if hole else None
     box = Box(width=L, lid=H, floor=floor, hole=(geo["hole_lo"], geo["hole_hi"]) if hole else None,
-              catch_y=catch_y, A=A, omega=omega, v_floor_min=v["v_floor_min"],
-              y_lo=catch_y if hole else 0.0, y_hi=H, side_clearance=v["wall_clearance"] * D)
+              exit_y=exit_y, A=A, omega=omega, v_floor_min=v["v_floor_min"],
+              y_lo=exit_y - 2.0 * D if hole else 0.0, y_hi=H,
+              side_clearance=v["wall_clearance"] * D)
     system = System(bed["pos"], vel, radius, mass, box, physics(v))
     tick = v["tick"]
     say(contact_model(v))
@@ -80,7 +87,10 @@ def run(v: dict) -> int:
     dump_box = ((-2.0 * D, L + 2.0 * D), (-2.0 * D - box_below, H + 2.0 * D))
     spf = steps_per_frame(v["frames_per_t"], tick)
     nsteps = int(round(v["t_run"] / tick))
-    types = np.ones(n, dtype=int)
+    # where a disk that left through the hole is written: at rest, at the
+    # x where it crossed the exit plane, as low as the soft decks' catch floor
+    y_park = -0.3 * L + D
+    parked_x = np.zeros(n)
     dump = io.Dump("traj.dump", dump_box)
     record_t = io.Table("vibrate.txt", ("t", "floor_y", "floor_vy", "ke_per_disk", "y_cm",
                                         "contacts_per_disk", "n_below_floor"))
@@ -96,15 +106,20 @@ def run(v: dict) -> int:
 
     def record(step):
         t = step * tick
+        for row in system.take_exits():
+            parked_x[int(row[1])] = row[2]
         st = system.state(t)
+        act = system.active
+        st[~act, 0], st[~act, 1], st[~act, 2:] = parked_x[~act], y_park, 0.0
         y_w, v_w = floor_at(t)
         ke = system.kinetic_energy(t) / n
         ycm = float(np.sum(mass * st[:, 1]) / mass.sum())
         dd = system.counters()["disk_disk"]
-        rate = 2.0 * (dd - last["dd"]) / (n * (t - last["t"])) if t > last["t"] else 0.0
+        n_in = int(act.sum())
+        rate = 2.0 * (dd - last["dd"]) / (n_in * (t - last["t"])) if t > last["t"] else 0.0
         last["t"], last["dd"] = t, dd
         below = int(np.sum(st[:, 1] < -0.5 * D))
-        dump.frame(step, ids, types, st[:, :2], st[:, 2:], radius)
+        dump.frame(step, ids, np.where(act, 1, 2), st[:, :2], st[:, 2:], radius)
         record_t.row(t, y_w, v_w, ke, ycm, rate, below)
         overlap.row(t, system.max_pair_overlap(t), system.max_wall_overlap(t, floor_y=y_w))
         events.row(t, system)
@@ -126,6 +141,7 @@ def run(v: dict) -> int:
         if window_start is not None and step < window_start <= nxt:
             run_to(system, window_start * tick, v)
             window_count["start"] = system.counters()["disk_disk"]
+            window_count["n_in"] = int(system.active.sum())
         run_to(system, nxt * tick, v)
         if nxt % spf == 0:
             record(nxt)
@@ -138,8 +154,9 @@ def run(v: dict) -> int:
         f.close()
     if window_start is not None:
         if window_start == 0:
-            window_count["start"] = 0
+            window_count["start"], window_count["n_in"] = 0, n
         say(f"VIBRATE COLLISIONS: window {fmt(window * tick)} disk_disk "
-            f"{system.counters()['disk_disk'] - window_count['start']} n_disks {n}")
+            f"{system.counters()['disk_disk'] - window_count['start']} "
+            f"n_disks {window_count['n_in']}")
     clock.finish(nsteps, n)
     return 0

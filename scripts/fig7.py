@@ -49,10 +49,10 @@ def averaged(members: list, count: int | None) -> dict:
     regime is none of the paper's: count None)."""
     rows = []
     for s, traj, model, scene, d in members:
-        rate = vibration.window_collision_rate(d)
+        rate, n_bed = vibration.window_collision_rate(d, traj, s["floor_y"], model["D"])
         t_count, T_count = (vibration.at_collision_count(s["t"], s["temperature"],
                                                          float(scene["omega"]), count,
-                                                         traj.n_atoms, rate)
+                                                         n_bed, rate)
                             if count else (float("nan"), float("nan")))
         rows.append({**s, "collision_events_rate": rate,
                      "collision_rate": s["collision_rate_mean"],

@@ -136,19 +136,31 @@ def test_the_window_counts_the_collisions_of_its_span(bed, tmp_path):
     k0, k1 = (int(np.argmin(abs(events[:, 0] - t))) for t in (0.16, 0.2))
     counted = trajectory.read_printed(tmp_path, "VIBRATE COLLISIONS")
     assert counted["disk_disk"] == events[k1, 1] - events[k0, 1] > 0
-    assert vibration.window_collision_rate(tmp_path) == pytest.approx(
-        2 * counted["disk_disk"] / (64 * 0.04), rel=1e-12)
+    assert vibration.window_collision_rate(tmp_path) == (
+        pytest.approx(2 * counted["disk_disk"] / (64 * 0.04), rel=1e-12), 64)
 
 
-def test_vibrated_bed_with_a_hole_loses_disks_to_the_catch_floor(bed, tmp_path):
+def test_vibrated_bed_with_a_hole_loses_disks_out_of_play(bed, tmp_path):
+    """A disk fallen through the hole leaves play at the exit plane: it is
+    written at rest under the floor, stays there, and the collision rates
+    are per disk still in play (the window's count over its number)."""
     status, text = run_cli("vibrate", tmp_path, bed=bed / "bed.data", D=0.09,
                            floor="stationary", a=3, A_D=0.5, omega=40, t_run=0.6, t_c=1e-4,
-                           kT_start=1.0)
+                           kT_start=1.0, contacts_window=0.1)
     assert status == 0, text
     rec = vibration.read_record(tmp_path / "vibrate.txt")
-    assert rec["n_below"][-1] > 0
+    out = int(rec["n_below"][-1])
+    assert out > 0 and np.all(np.diff(rec["n_below"]) >= 0)     # none comes back
     _, traj = trajectory.load_run(tmp_path)
-    assert traj.pos[:, :, 1].min() >= -0.3 + 0.045 - 1e-9      # on the catch floor
+    y, v = traj.pos[-1][:, 1], traj.vel[-1]
+    gone = y < -0.5 * 0.09
+    assert gone.sum() == out and np.all(v[gone] == 0.0)
+    assert np.all(y[gone] == pytest.approx(-0.3 + 0.09))
+    counted = trajectory.read_printed(tmp_path, "VIBRATE COLLISIONS")
+    assert out >= 64 - counted["n_disks"] > 0
+    assert vibration.window_collision_rate(tmp_path) == (
+        pytest.approx(2 * counted["disk_disk"] / (counted["n_disks"] * 0.1), rel=1e-12),
+        counted["n_disks"])
 
 
 def test_collision_scene_frames(tmp_path):

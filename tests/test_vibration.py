@@ -233,6 +233,27 @@ def test_contacts_that_begin_are_counted_once():
     assert vibration.collision_events_rate(frames, 0.5, 4) == pytest.approx(2 * 3 / (4 * 2.0))
 
 
+def test_the_disks_fallen_through_the_hole_are_not_the_beds():
+    """A disk R or more below the floor, in the last frame at or before the
+    window's start, has left the bed: its pairs are dropped and it is not
+    counted among the bed's disks; a frame after the start is not read."""
+    from types import SimpleNamespace
+    D = 0.02
+    ids = np.array([[7, 8, 9, 10]] * 3)
+    y = np.array([[0.3, 0.2, -0.5 * D, -0.1],       # 9 at -R: out; 10 below: out
+                  [0.3, -0.2, -0.3, -0.1],          # 8 falls later: still the bed's
+                  [0.3, 0.2, -0.3, -0.1]])
+    pos = np.stack([np.zeros_like(y), y], axis=2)
+    traj = SimpleNamespace(steps=np.array([100, 200, 300]), pos=pos, frame_ids=ids)
+    floor_y = np.zeros(3)
+    assert sorted(vibration.fallen_ids(traj, floor_y, D, 150).tolist()) == [9, 10]
+    assert sorted(vibration.fallen_ids(traj, floor_y, D, 100).tolist()) == [9, 10]
+    assert sorted(vibration.fallen_ids(traj, floor_y + 0.25, D, 250).tolist()) == [8, 9, 10]
+    frames = [np.array([[7, 8], [9, 10]]), np.array([[8, 7], [7, 10]]), np.empty((0, 2))]
+    kept = vibration.bed_pairs(frames, [9, 10])
+    assert [k.tolist() for k in kept] == [[[7, 8]], [[8, 7]], []]
+
+
 @pytest.mark.parametrize("engine", ENGINES)
 def test_collision_events_on_both_engines(vibrated, engine):
     """A fluidized bed (Gamma = 8, stirred): the collisions counted as events
@@ -249,9 +270,10 @@ def test_collision_events_on_both_engines(vibrated, engine):
                                      contacts_window=round(2 * np.pi / omega, 4))
     rundir = traj.path.parent
     if not model.get("hard"):
-        _, frame_dt, _ = vibration.read_contact_pairs(rundir)
+        _, frame_dt, _, _ = vibration.read_contact_pairs(rundir)
         assert frame_dt <= 0.5 * model["tc_dd"] * 1.05
-    rate = vibration.window_collision_rate(rundir)
+    rate, n_bed = vibration.window_collision_rate(rundir, traj, s["floor_y"], model["D"])
+    assert n_bed == traj.n_atoms        # no hole: every disk is the bed's
     assert 0.3 < rate / s["collision_rate_mean"] < 3.0, (rate, s["collision_rate_mean"])
 
 
@@ -262,11 +284,18 @@ def test_a_floor_with_a_hole_loses_disks_into_the_catch_floor(shared_scene, engi
     bed; every disk stays in the box, and the bed's observables count only
     the disks above the floor."""
     rundir = shared_scene("vibrate", engine, a=5, floor="stationary", A_D=0.1, omega=3000,
-                          t_run=0.1, kT_start=1.4, H=2)
+                          t_run=0.1, kT_start=1.4, H=2, contacts_window=0.02)
     s, traj, model, scene = vibration.load(rundir)
     y = traj.pos[-1][:, 1]
     assert traj.n_atoms == 900
     assert s["disks_out"] > 0 and s["disks_out"] + s["disks_in_bed"] == 900
+    # the collision window's bed: the disks still above the floor at its
+    # start; each one fallen by then is still below at the end
+    first = vibration.read_contact_pairs(rundir)[3]
+    fallen = vibration.fallen_ids(traj, s["floor_y"], model["D"], first)
+    _, n_bed = vibration.window_collision_rate(rundir, traj, s["floor_y"], model["D"])
+    assert 0 < len(fallen) <= s["disks_out"] and n_bed == 900 - len(fallen)
+    assert np.all(y[np.isin(traj.frame_ids[-1], fallen)] < -0.5 * model["D"])
     assert int(np.sum(y < -0.5 * model["D"])) == s["disks_out"]
     assert np.all(y > -0.3 * scene["L"] - 0.5 * model["D"] * 1.05)   # on the catch floor
     assert np.all(np.abs(traj.pos[-1][y < 0, 0] - 0.5 * scene["L"]) < 0.5 * scene["L"])
