@@ -296,6 +296,15 @@ def test_a_floor_with_a_hole_loses_disks_into_the_catch_floor(shared_scene, engi
     _, n_bed = vibration.window_collision_rate(rundir, traj, s["floor_y"], model["D"])
     assert 0 < len(fallen) <= s["disks_out"] and n_bed == 900 - len(fallen)
     assert np.all(y[np.isin(traj.frame_ids[-1], fallen)] < -0.5 * model["D"])
+    # vibrate.txt's contacts per disk are the bed's: a whole number of
+    # contacts over the disks above the floor, not over all 900
+    rec = vibration.read_record(rundir / "vibrate.txt")
+    bed_sum = rec["contacts"] * (900 - rec["n_below"])
+    late = (rec["n_below"] > 0) & (rec["contacts"] > 0)
+    assert late.sum() >= 3
+    assert np.allclose(bed_sum, np.round(bed_sum), atol=1e-3)
+    all_sum = rec["contacts"][late] * 900
+    assert not np.allclose(all_sum, np.round(all_sum), atol=1e-3)
     assert int(np.sum(y < -0.5 * model["D"])) == s["disks_out"]
     assert np.all(y > -0.3 * scene["L"] - 0.5 * model["D"] * 1.05)   # on the catch floor
     assert np.all(np.abs(traj.pos[-1][y < 0, 0] - 0.5 * scene["L"]) < 0.5 * scene["L"])
