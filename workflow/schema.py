@@ -134,33 +134,39 @@ class Spec:
         that name other inputs."""
         values = values or {}
         text = str(value).strip()
-        bad = f"{self.name} = {text!r} is not valid: {self.name} must be {self.describe()}"
+
+        def bad() -> ParameterError:
+            # made only when raised: describe() costs more than the check,
+            # which the workflow makes for every input of every run it plans
+            return ParameterError(f"{self.name} = {text!r} is not valid: "
+                                  f"{self.name} must be {self.describe()}")
+
         if self.kind == "path":
             if not text:
-                raise ParameterError(bad)
+                raise bad()
             return text
         if self.kind == "choice":
             if text not in self.choices:
-                raise ParameterError(bad)
+                raise bad()
             return text
         try:
             number = float(text)
         except ValueError:
-            raise ParameterError(bad) from None
+            raise bad() from None
         if not math.isfinite(number):
-            raise ParameterError(bad)
+            raise bad()
         if self.kind in ("int", "seed", "flag"):
             if not number.is_integer():
-                raise ParameterError(bad)
+                raise bad()
             number = int(number)
             if abs(number) > INT_MAX:
                 raise ParameterError(f"{self.name} = {text} is out of range: the engines' "
                                      f"whole numbers are 32-bit, at most {INT_MAX}")
             if self.kind == "flag" and number not in (0, 1):
-                raise ParameterError(bad)
+                raise bad()
             if self.kind == "seed":
                 if number < 1:
-                    raise ParameterError(bad)
+                    raise bad()
                 if engine == "liggghts" and not (number > 10000 and _is_prime(number)):
                     raise ParameterError(f"{self.name} = {number} is not valid on LIGGGHTS: "
                                          "its random generator needs a prime > 10000")
