@@ -221,7 +221,9 @@ def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int
     if len(cols) < 2:
         raise trajectory.DataError(f"{rundir / 'contacts.dump'}: expected two id columns")
     ids = np.stack([dump[cols[0]], dump[cols[1]]], axis=1)
-    frames = [ids[dump.frame == k] for k in range(dump.n_frames)]
+    # the rows come frame by frame: cut them where the frame index steps
+    cuts = np.searchsorted(dump.frame, np.arange(1, dump.n_frames))
+    frames = np.split(ids, cuts) if dump.n_frames else []
     first = int(dump.steps[0]) if dump.n_frames else 0
     return frames, info["every"] * info["dt"], int(info["n_disks"]), first
 
