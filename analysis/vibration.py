@@ -228,6 +228,13 @@ def read_contact_pairs(rundir: str | Path) -> tuple[list[np.ndarray], float, int
     return frames, info["every"] * info["dt"], int(info["n_disks"]), first
 
 
+def in_bed(y: np.ndarray, floor_y: float, D: float) -> np.ndarray:
+    """Which disks, at heights y [L], are the bed's: those whose centre lies
+    less than R = D/2 below the floor at floor_y [L] (a floor with a hole
+    loses the others through it)."""
+    return np.asarray(y) > floor_y - 0.5 * D
+
+
 def fallen_ids(traj, floor_y: np.ndarray, D: float, before_step: int) -> np.ndarray:
     """Ids of the disks that have left the bed through the floor's hole by
     `before_step`: in the last trajectory frame at or before it, those
@@ -235,7 +242,7 @@ def fallen_ids(traj, floor_y: np.ndarray, D: float, before_step: int) -> np.ndar
     in each frame [L]), the complement of the bed `summary` takes. Empty
     for a floor without a hole."""
     k = max(int(np.searchsorted(traj.steps, before_step, side="right")) - 1, 0)
-    return traj.frame_ids[k][traj.pos[k][:, 1] <= floor_y[k] - 0.5 * D]
+    return traj.frame_ids[k][~in_bed(traj.pos[k][:, 1], floor_y[k], D)]
 
 
 def bed_pairs(pair_frames: list[np.ndarray], out: np.ndarray) -> list[np.ndarray]:
@@ -297,8 +304,7 @@ def summary(traj, record: dict, model: dict, scene: dict, t_from: float,
     D, L, H = model["D"], scene["L"], scene["H"]
     t = (traj.steps - traj.steps[0]) * model["dt"]
     y_w = np.interp(t, record["t"], record["floor_y"])
-    # the bed: the disks above the floor (a floor with a hole loses some)
-    bed = [p[:, 1] > yw - 0.5 * D for p, yw in zip(traj.pos, y_w)]
+    bed = [in_bed(p[:, 1], yw, D) for p, yw in zip(traj.pos, y_w)]
     h = np.array([bed_height(p[k], D, L, yw, H) for p, k, yw in zip(traj.pos, bed, y_w)])
     com = np.array([p[k, 1].mean() for p, k in zip(traj.pos, bed)]) - y_w
     edges = height_bins(H, D)

@@ -46,6 +46,18 @@ def hole_geometry(a: float, D: float, L: float) -> dict:
             "floor_thick": thick, "exit_y": -(thick + 0.5 * D)}
 
 
+def parked(pos: np.ndarray, active: np.ndarray, parked_x: np.ndarray, L: float,
+           D: float) -> np.ndarray:
+    """The disks' positions (N, 2) [L] with those out of play (not
+    `active`) at their parking place: the x where each crossed the exit
+    plane (parked_x), y_park = -0.3 L + D, as low as the soft decks' (the
+    hopper's box bottom, the vibrated bed's catch floor)."""
+    out = np.array(pos, dtype=float)
+    out[~active, 0] = parked_x[~active]
+    out[~active, 1] = -0.3 * L + D
+    return out
+
+
 def exit_rows(rows: np.ndarray, tick: float, g: float):
     """The exit log rows (step, index, x, y, vx, vy) of exits crossing the
     exit plane at times t: logged at the last tick strictly before t, the
@@ -80,7 +92,6 @@ def run(v: dict) -> int:
     say(f"HOPPER PARAMETERS: a {fmt(a)} L {fmt(L)} hole_lo {fmt(geo['hole_lo'])} hole_hi "
         f"{fmt(geo['hole_hi'])} exit_y {fmt(geo['exit_y'])} t_max {fmt(v['t_max'])} "
         f"t_quiet {fmt(v['t_quiet'])}")
-    y_park = -0.3 * L + D
     dump_box = ((-2.0 * D, L + 2.0 * D), (-0.3 * L, L + 2.0 * D))
     spf = steps_per_frame(v["frames_per_t"], tick)
     frames_max = int(math.ceil(v["t_max"] / (spf * tick) - 1e-9))
@@ -132,9 +143,7 @@ def run(v: dict) -> int:
         t = step * tick
         st = system.state(t)
         act = system.active
-        pos = st[:, :2].copy()
-        pos[~act, 0] = parked_x[~act]
-        pos[~act, 1] = y_park
+        pos = parked(st[:, :2], act, parked_x, L, D)
         types = np.where(act, 1, 2)
         if write:
             dump.frame(step, ids, types, pos, st[:, 2:], radius)

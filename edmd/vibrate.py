@@ -37,7 +37,7 @@ import math
 import numpy as np
 
 from . import io
-from .hopper import hole_geometry
+from .hopper import hole_geometry, parked
 from .run import (Clock, Events, GuardError, Thermo, contact_model, fmt, read_bed, say,
                   steps_per_frame)
 from .settle import physics, run_to
@@ -87,9 +87,7 @@ def run(v: dict) -> int:
     dump_box = ((-2.0 * D, L + 2.0 * D), (-2.0 * D - box_below, H + 2.0 * D))
     spf = steps_per_frame(v["frames_per_t"], tick)
     nsteps = int(round(v["t_run"] / tick))
-    # where a disk that left through the hole is written: at rest, at the
-    # x where it crossed the exit plane, as low as the soft decks' catch floor
-    y_park = -0.3 * L + D
+    # where each disk that left through the hole crossed the exit plane
     parked_x = np.zeros(n)
     dump = io.Dump("traj.dump", dump_box)
     record_t = io.Table("vibrate.txt", ("t", "floor_y", "floor_vy", "ke_per_disk", "y_cm",
@@ -110,7 +108,8 @@ def run(v: dict) -> int:
             parked_x[int(row[1])] = row[2]
         st = system.state(t)
         act = system.active
-        st[~act, 0], st[~act, 1], st[~act, 2:] = parked_x[~act], y_park, 0.0
+        st[:, :2] = parked(st[:, :2], act, parked_x, L, D)
+        st[~act, 2:] = 0.0          # written at rest
         y_w, v_w = floor_at(t)
         ke = system.kinetic_energy(t) / n
         ycm = float(np.sum(mass * st[:, 1]) / mass.sum())
