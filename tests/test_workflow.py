@@ -141,7 +141,7 @@ def test_new_values_are_built_beside_the_defaults():
 
 @pytest.mark.parametrize("settings,message", [
     ("PD=2", "dispersity = 2 is out of range"),
-    ("HOLES=abc", "expected a list of float values"),
+    ("HOLES=abc", "expected a list of numbers"),
     ("HOLES=1", "a hole no wider than one disk"),
     ("SEED=abc", "seed = 'abc' is not valid"),
     ("SIDE=0", "side = 0 is out of range"),
@@ -190,6 +190,20 @@ def test_the_plans_own_runner_inputs_are_no_settings(settings):
 def test_a_setting_no_figure_takes_is_refused():
     with pytest.raises(figures.SettingError, match="changes none"):
         build.figure_targets(["fig1"], build.settings_from("HOLES=8", None), "figures")
+
+
+def test_a_setting_left_in_the_environment_is_named_not_read(capsys):
+    """E=1.5 make fig6 builds the default figure (make hands its recipes only
+    the command line's settings) and says that it did not read E; make -e
+    (the environment overrides) reads it."""
+    args = build.parse_args(["fig6", "--from-make"])
+    settings = build.from_make(args, {"E": "1.5", "MAKEFLAGS": ""})
+    assert settings == {}
+    assert "not read from the environment: E=1.5" in capsys.readouterr().err
+    settings = build.from_make(args, {"E": "0.9", "MAKEFLAGS": " -- E=0.9"})
+    assert settings == {"e": "0.9"} and "not read" not in capsys.readouterr().err
+    settings = build.from_make(args, {"E": "0.9", "MAKEFLAGS": "e -- $(MAKEOVERRIDES)"})
+    assert settings == {"e": "0.9"} and "not read" not in capsys.readouterr().err
 
 
 def test_study_file(tmp_path):

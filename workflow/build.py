@@ -70,6 +70,8 @@ def settings_from_make(environ) -> dict[str, str]:
     STUDY file; make's own variables are read apart (make_options)."""
     given = {k: v for k, v in figures.parse_makeflags(environ.get("MAKEFLAGS", "")).items()
              if k not in figures.MAKE_VARIABLES}
+    if environment_overrides(environ):
+        given.update({k: environ[k] for k in figures.environment_settings(environ)})
     study = environ.get("STUDY") or None
     return figures.merged_settings(given, figures.read_study(study) if study else {})
 
@@ -130,8 +132,21 @@ def figure_targets(names: list[str], settings: dict[str, str],
 
 
 def run_target(text: str, settings: dict[str, str]) -> schema.Run:
+    """The run RUN=SCENE/NAME names, with the settings given beside it; a
+    setting that gives one of the name's own inputs another value is
+    refused (which of the two was meant?)."""
     scene_name, _, name = text.partition("/")
-    run = schema.parse(scene_name, name or schema.DEFAULT_NAME)
+    if not name:
+        raise BuildError(f"make run: RUN={text!r} names no run: give RUN={scene_name}/NAME "
+                         f"(RUN={scene_name}/{schema.DEFAULT_NAME} for the defaults)")
+    run = schema.parse(scene_name, name)
+    named = schema.parse_name(name)
+    clash = sorted(k for k, v in settings.items()
+                   if k in named and not schema.same_value(named[k], v))
+    if clash:
+        raise BuildError(f"make run: RUN={text} sets " + ", ".join(
+            f"{k}={named[k]} and the command line {k}={settings[k]}" for k in clash)
+            + ": give each input once")
     return run.with_params(**settings) if settings else run
 
 
@@ -292,7 +307,19 @@ def from_make(args, environ) -> dict[str, str]:
     args.cores = args.cores or environ.get("CORES")
     args.dry_run = args.dry_run or flag("DRY_RUN", environ.get("DRY_RUN"))
     args.oversubscribe = args.oversubscribe or flag("OVERSUBSCRIBE", environ.get("OVERSUBSCRIBE"))
+    unread = figures.environment_settings(environ)
+    if unread and not environment_overrides(environ):
+        print("build: not read from the environment: "
+              + ", ".join(f"{k}={environ[k]}" for k in unread)
+              + " (settings go on make's command line: make fig6 E=0.9)", file=sys.stderr)
     return settings_from_make(environ)
+
+
+def environment_overrides(environ) -> bool:
+    """make -e: the environment overrides the makefile, and make hands its
+    recipes no command-line assignments in MAKEFLAGS (only a reference to
+    them), so the settings are read from the environment."""
+    return "$(MAKEOVERRIDES)" in environ.get("MAKEFLAGS", "")
 
 
 def plan_targets(args, settings: dict[str, str]) -> tuple[list[str], list[str]]:

@@ -32,6 +32,7 @@ setting (NP too: the runs differ) beside it, as figures/T/KEY~VALUE_....png
 from __future__ import annotations
 
 import importlib
+import math
 import shlex
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -175,6 +176,8 @@ def canonical_value(name: str, text: str) -> str:
     out = []
     for w in words:
         try:
+            if "_" in w:            # float() reads 1_0 as 10; the input's check refuses it
+                raise ValueError(w)
             number = float(w)
             out.append(schema.format_number(number) if number == number and abs(number)
                        != float("inf") else w)
@@ -274,9 +277,21 @@ def parse_makeflags(text: str) -> dict[str, str]:
         words.append(word)
     out = {}
     for w in words:
+        if w.startswith("$("):
+            continue        # make -e leaves its own reference $(MAKEOVERRIDES) here
         name, _, value = w.partition("=")
         out[name] = value
     return out
+
+
+def environment_settings(environ) -> list[str]:
+    """The make-style setting names (E, SEEDS, ...) set in the environment
+    but not on make's command line: make reads neither them nor a study's
+    from there, so a user who exported one is told so."""
+    given = parse_makeflags(environ.get("MAKEFLAGS", ""))
+    upper = set(ALIASES) | {k.upper() for n in names() for k in figure(n).settings}
+    upper |= {k for k in all_inputs() if k.isupper()}
+    return sorted(k for k in environ if k in upper and k not in given)
 
 
 def read_study(path: str | Path) -> dict[str, str]:
@@ -319,6 +334,8 @@ def _figure_value(fig: Figure, name: str, text: str):
     kind = (type(default[0]) if default else str) if is_list else type(default)
 
     def convert(word):
+        if kind in (int, float) and ("_" in word or not math.isfinite(float(word))):
+            raise ValueError(word)      # float() reads 1_0 as 10, and 1e400 as inf
         if kind is int:
             number = float(word)
             if not number.is_integer():
@@ -330,9 +347,9 @@ def _figure_value(fig: Figure, name: str, text: str):
         values = tuple(convert(w) for w in text.split())
     except ValueError:
         example = " ".join(map(_fmt, default)) if is_list else _fmt(default)
-        raise SettingError(f"{name}={text!r}: expected {'a list of ' if is_list else 'a '}"
-                           f"{kind.__name__} value{'s' if is_list else ''}, "
-                           f"like {example}") from None
+        what = {int: "whole number", float: "number", str: "word"}.get(kind, kind.__name__)
+        raise SettingError(f"{name}={text!r}: expected {'a list of ' if is_list else 'one '}"
+                           f"{what}{'s' if is_list else ''}, like {example}") from None
     if not values or (not is_list and len(values) != 1):
         raise SettingError(f"{name}={text!r}: expected "
                            + ("at least one value" if is_list else "one value"))
@@ -365,11 +382,19 @@ def resolve_settings(fig: Figure, settings: dict[str, str]) -> dict:
 def _check_expands(fig: Figure, deck_settings: dict) -> None:
     for setting, inputs in fig.expands.items():
         for name in inputs:
-            if name in deck_settings:
+            if name not in deck_settings:
+                continue
+            default = fig.settings.get(setting)
+            if isinstance(default, int) and not isinstance(default, bool):
+                # a count of runs (their values drawn by the plan), not a list
                 raise SettingError(
-                    f"{fig.name}: {name} is set by its setting {setting.upper()} "
-                    f"(one run per value); give {setting.upper()}={deck_settings[name]} "
-                    f"instead of {name}")
+                    f"{fig.name}: {name} is set by its setting {setting.upper()}, which "
+                    f"counts the runs here (default {default}): give {setting.upper()}=N "
+                    f"for N of them instead of {name}")
+            raise SettingError(
+                f"{fig.name}: {name} is set by its setting {setting.upper()} "
+                f"(one run per value); give {setting.upper()}={deck_settings[name]} "
+                f"instead of {name}")
 
 
 def manifest(fig: Figure, settings: dict[str, str]) -> list[tuple[str, schema.Run]]:

@@ -28,7 +28,7 @@ class Probe:
 
 PROBES = (
     # a setting's value and name
-    Probe("make fig6 HOLES=abc", "build", (("fig6",), "HOLES=abc"), "expected a list of float"),
+    Probe("make fig6 HOLES=abc", "build", (("fig6",), "HOLES=abc"), "expected a list of numbers"),
     Probe("make fig6 HOLES=1", "build", (("fig6",), "HOLES=1"), "no wider than one disk"),
     Probe("make fig3 PD=2", "build", (("fig3",), "PD=2"), "dispersity = 2 is out of range"),
     Probe("make settle G=-40", "build", (("settle",), "G=-40"), "g = -40 is out of range"),
@@ -44,8 +44,8 @@ PROBES = (
     Probe("make fig1 HOLES=8", "build", (("fig1",), "HOLES=8"), "changes none of its runs"),
     Probe("make fig6 ENGINE=gromacs", "build", (("fig6",), "ENGINE=gromacs"),
           "engine must be one of"),
-    Probe("make fig5 ENGINE=liggghts bed.seed=12", "build",
-          (("fig5",), "ENGINE=liggghts bed.seed=12"), "needs a prime > 10000"),
+    Probe("make fig3 ENGINE=liggghts bed.seed=12", "build",
+          (("fig3",), "ENGINE=liggghts bed.seed=12"), "needs a prime > 10000"),
     # the decks' own guards, judged before anything runs
     Probe("make settle D=0.04", "build", (("settle",), "D=0.04"),
           "does not fit the square lattice"),
@@ -88,6 +88,11 @@ PROBES = (
           "the same run is hopper/D~0.02_a~7"),
     Probe("make run RUN=settle/e~0.95", "run", ("settle/e~0.95",),
           "the same run is settle/default"),
+    Probe("make run RUN=hopper/a~8 a=9", "run", ("hopper/a~8", "a=9"), "give each input once"),
+    Probe("make run RUN=hopper/", "run", ("hopper/",), "names no run"),
+    Probe("make run RUN=settle/D~1e-09", "run", ("settle/D~1e-09",), "in [0.001, 0.5)"),
+    Probe("make clogging bed.seed=100003", "build", (("clogging",), "bed.seed=100003"),
+          "counts the runs here"),
     # the runner, by hand
     Probe("workflow.run decks/settle.in R -v restitution 0.5", "deck",
           ("settle.in", {"restitution": "0.5"}), "not an input of settle.in"),
@@ -101,6 +106,8 @@ PROBES = (
           "no wider than one disk"),
     Probe("workflow.run decks/hopper.in R -v bed nowhere.data", "deck",
           ("hopper.in", {"bed": "nowhere.data"}), "no such file"),
+    Probe("workflow.run decks/hopper.in R", "deck", ("hopper.in", {}),
+          "its default, from the run directory"),
     Probe("workflow.run decks/settle.in R -v D 0.04", "deck", ("settle.in", {"D": "0.04"}),
           "settle.in refused its input: the largest disk, D (1 + dispersity) = 0.04, does not fit"),
     Probe("workflow.run decks/settle.in runs/hopper/a~7 (a finished hopper run)", "foreign",
@@ -160,6 +167,7 @@ def _deck(args, tmp: Path) -> str:
     refused = runner.guard_refusal(deck, "lammps", variables)
     if refused:
         return f"{deck.name} refused its input: {refused}"
+    runner.check_default_paths(deck, "lammps", variables, tmp)
     return "(accepted)"
 
 
@@ -206,7 +214,7 @@ def _clean(args, tmp: Path) -> str:
 
 def _run(args, tmp: Path) -> str:
     from workflow import build
-    build.run_target(args[0], {})
+    build.run_target(args[0], build.settings_from(args[1], None) if len(args) > 1 else {})
     return "(accepted)"
 
 

@@ -230,6 +230,19 @@ def check_variables(deck: Path, engine: str, variables: dict[str, str]) -> dict[
     return out
 
 
+def check_default_paths(deck: Path, engine: str, variables: dict[str, str],
+                        rundir: Path) -> None:
+    """RunError for a file input left at its default that the engine would
+    not find: it reads a default path from its working directory, the run
+    directory (-v bed FILE is checked by check_variables). A default of
+    `none` is no file: the deck reads one only when given it."""
+    for name, d in decks.inputs(deck, engine).items():
+        if d.annotation == "path" and name not in variables and d.default \
+                and d.default != "none" and not (rundir / d.default).is_file():
+            raise RunError(f"{deck.name} reads {name} = {d.default} (its default, from the run "
+                           f"directory {rundir}): no such file; give -v {name} FILE")
+
+
 def guard_refusal(deck: Path, engine: str, variables: dict[str, str]) -> str | None:
     """The message of the deck's first guard that refuses these variables
     (checked by check_variables first), judged before the engine starts
@@ -495,6 +508,7 @@ def run(deck: Path, rundir: Path, engine: str = "lammps", np_ranks: int = 1,
     if refused and not record_failure:
         raise RunError(f"{deck.name} refused its input: {refused}")
     rundir = Path(rundir).absolute()
+    check_default_paths(deck, engine, variables, rundir)
     prepare_rundir(rundir)
     with RunLock(rundir):
         refuse_if_engine_alive(rundir)

@@ -149,6 +149,10 @@ class Spec:
             if text not in self.choices:
                 raise bad()
             return text
+        # Python's float() also reads 1_000 and surrounding blanks, which
+        # neither engine reads as a number
+        if "_" in text:
+            raise bad()
         try:
             number = float(text)
         except ValueError:
@@ -420,7 +424,7 @@ class Run:
                 raise ParameterError(f"{k} is not an input of scene {scene_name} on {engine}")
         values = resolve(engine_specs, {k: str(v) for k, v in own.items()}, engine)
         given = tuple(sorted((k, values[k]) for k in own
-                             if not _same(values[k], effective_default(engine_specs, values,
+                             if not same_value(values[k], effective_default(engine_specs, values,
                                                                        k))))
         check_tangential(dict(given), values)
         upstream_given = ()
@@ -436,7 +440,7 @@ class Run:
             u_values = resolve(u_specs, {k: str(v) for k, v in up.items()}, engine)
             upstream_given = tuple(sorted(
                 (k, u_values[k]) for k in up
-                if not _same(u_values[k], effective_default(u_specs, u_values, k))))
+                if not same_value(u_values[k], effective_default(u_specs, u_values, k))))
             check_tangential(dict(upstream_given), u_values)
         run = cls(scene_name, given, upstream_given, values)
         if engine == HARD_ENGINE:
@@ -520,7 +524,8 @@ class Run:
         return f"{self.scene}/{self.name}"
 
 
-def _same(value: str | None, default: str | None) -> bool:
+def same_value(value: str | None, default: str | None) -> bool:
+    """Two inputs' texts name the same value (as numbers where both are)."""
     if value is None or default is None:
         return value == default
     try:
