@@ -1,6 +1,7 @@
 """The free surface of a draining bed (a decks/hopper.in run with friction,
 fig 3): its profiles, the dip's tip angles, the residual pile's angle of
-repose, and the boundary between flowing and resting disks.
+repose, and the boundary between flowing and resting disks (also of fig 5's
+discharge of the paper's own disks, where the paper reads its angle).
 
 Lengths in L, angles in degrees, times in tau; a disk flows when faster
 than ACTIVE_SPEED sqrt(g D).
@@ -17,12 +18,23 @@ ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
 ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
 
 
+def profile_frames(out: np.ndarray, n: int = N_PROFILES, flowing: float = 0.95) -> np.ndarray:
+    """The frames a drain's profiles are taken at: n - 1 evenly from the
+    first frame to the one where `flowing` of the run's exits are out (the
+    dip forms and descends while the bed flows; a drain that then creeps
+    for seconds would otherwise leave its few frames to the residual pile)
+    and the last frame, the pile. out: the disks out at each frame."""
+    out = np.asarray(out)
+    last = len(out) - 1
+    end = int(np.argmax(out >= flowing * out[-1])) if out[-1] > 0 else last
+    return np.unique(np.append(np.linspace(0, end, n - 1).astype(int), last))
+
+
 def profiles_and_tips(run: HopperRun) -> tuple[list[dict], list[dict]]:
-    """The free surface h(x) and its dip at N_PROFILES frames."""
+    """The free surface h(x) and its dip at the profile frames."""
     D, L = run.model["D"], run.scene["L"]
     height = 0.9 * L
-    last = run.traj.n_frames - 1
-    frames = np.unique(np.linspace(0, last, N_PROFILES).astype(int))
+    frames = profile_frames(run.out)
     profiles, tips = [], []
     for k in frames:
         play = run.traj.types[k] == 1
@@ -42,22 +54,44 @@ def extract(run: HopperRun) -> dict:
     D, L = run.model["D"], run.scene["L"]
     N = run.traj.n_atoms
     profiles, tips = profiles_and_tips(run)
-    final = tips[-1]
-    flanks = [a for a in (final["left"], final["right"]) if np.isfinite(a)]
-    repose = float(np.mean(flanks)) if flanks else float("nan")
-    k = int(np.argmax(run.out >= ACTIVE_AT * N))
+    repose = flank_mean(tips[-1]["left"], tips[-1]["right"])
+    crystalline = settling.bed_summary(run.traj.pos[0], run.traj.radius[0], D, L)[
+        "crystalline_fraction"]
+    return {"profiles": profiles, "tips": tips, "repose_angle_deg": repose,
+            "crystalline_fraction": crystalline, "active": active_boundary_at(run),
+            "disks_left": int(N - run.out[-1]), "N": N}
+
+
+def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT) -> dict:
+    """The boundary between the flowing disks (faster than ACTIVE_SPEED
+    sqrt(g D)) and the resting ones, in the first frame with `fraction` of
+    the disks out: its time t [T], the heights of the rows it is read at,
+    its x on either side of the hole [L] and each flank's angle from the
+    horizontal [deg] (analysis.surface.active_boundary; nan where a flank
+    has too few rows). The paper reads its fig 5's "sharp boundary between
+    the active regime and the passive regime" as 60 degrees."""
+    D, L = run.model["D"], run.scene["L"]
+    k = int(np.argmax(run.out >= fraction * run.traj.n_atoms))
     play = run.traj.types[k] == 1
     rows = np.arange(1, 25) * structure.ROW * D
     speed = ACTIVE_SPEED * np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
         run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L, speed, rows)
-    crystalline = settling.bed_summary(run.traj.pos[0], run.traj.radius[0], D, L)[
-        "crystalline_fraction"]
-    return {"profiles": profiles, "tips": tips, "repose_angle_deg": repose,
-            "crystalline_fraction": crystalline,
-            "active": {"t": float(run.t[k]), "rows": rows, "left": left, "right": right,
-                       "angle_left": a_left, "angle_right": a_right},
-            "disks_left": int(N - run.out[-1]), "N": N}
+    return {"t": float(run.t[k]), "rows": rows, "left": left, "right": right,
+            "angle_left": a_left, "angle_right": a_right}
+
+
+def flank_mean(left: float, right: float) -> float:
+    """The mean of two flanks' angles [deg], the one where the other is nan,
+    nan where both are."""
+    flanks = [a for a in (left, right) if np.isfinite(a)]
+    return float(np.mean(flanks)) if flanks else float("nan")
+
+
+def boundary_angle(active: dict) -> float:
+    """One run's flowing/resting boundary angle [deg] (active_boundary_at):
+    the mean of its two flanks'."""
+    return flank_mean(active["angle_left"], active["angle_right"])
 
 
 def jammed(run: HopperRun) -> bool:

@@ -6,9 +6,10 @@ Each run gives the numbers of its scene: a settled bed its ordered layers,
 bottom density and top (the top is also where fig 5 opens the hole); a
 frictionless discharge its steady exit velocity, v / sqrt(g a) and steady
 fraction, and for the 10 D hole the density and alpha above the hole when a
-third is out; a frictional drain fig 3's flowing/resting boundary; a
-vibrated bed its expansion, collision rate (contacts that begin, per disk
-per unit time) and the temperature after the paper's count of collisions,
+third is out and the flowing/resting boundary's angle, which the paper reads
+on its fig 5 (analysis.drain); a vibrated bed its expansion, collision rate
+(contacts that begin, per disk per unit time) and the temperature after the
+paper's count of collisions,
 dated by that rate; an event-driven (edmd) bed also when its own count of
 collisions from t = 0 reaches the paper's, and its temperature then.
 Values are dimensionless or in the paper's units (L, tau, kT).
@@ -41,6 +42,8 @@ def hopper_numbers(d: Path) -> dict:
            f"v_over_sqrt_ga_{a}": (row["v_over_sqrt_ga"], None),
            f"steady_fraction_{a}": (row["steady_fraction"], None)}
     if a == 10:
+        # fig 5's discharge, where the paper reads its flowing/resting boundary
+        out["boundary_angle_deg"] = (drain.boundary_angle(drain.active_boundary_at(run)), None)
         state = run.above_hole()
         nc = structure.close_packing_density(run.model["D"])
         k = int(np.argmax(run.out / run.traj.n_atoms >= 1.0 / 3.0))
@@ -49,12 +52,6 @@ def hopper_numbers(d: Path) -> dict:
         out["alpha_above_hole_10"] = (run.model["g"] * run.model["D"] / temp
                                       if temp > 0 else float("nan"), None)
     return out
-
-
-def drain_numbers(d: Path) -> dict:
-    result = drain.extract(hopper.load(d))
-    angles = [result["active"]["angle_left"], result["active"]["angle_right"]]
-    return {"boundary_angle_deg": (float(np.nanmean(angles)), float(np.nanstd(angles)))}
 
 
 def regime_key(values: dict) -> str:
@@ -108,8 +105,6 @@ def run_numbers(d: Path) -> tuple[float, dict]:
     scene = trajectory.read_json(Path(d) / "params.json")["scene"]
     if scene == "settle":
         found = settle_numbers(d)
-    elif scene == "hopper" and float(values["mu"]) > 0:
-        found = drain_numbers(d)
     elif scene == "hopper":
         found = hopper_numbers(d)
     elif scene == "vibrate":

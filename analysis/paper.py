@@ -51,6 +51,10 @@ NUMBERS = {
     "rate_22": Number(279.0, "omega = 22: 1/tau = 279"),
 }
 
+# the density above the 10 D hole before the flow, of "~95% -> ~80% of close
+# packing" (its end is density_third_out_10)
+DENSITY_ABOVE_HOLE_START = 0.95
+
 # fig 6: the mean exit velocity per hole (in D)
 EXIT_VELOCITY = {7: NUMBERS["v_exit_7"].value, 10: NUMBERS["v_exit_10"].value,
                  12: NUMBERS["v_exit_12"].value}
@@ -87,7 +91,7 @@ GROUPS = {
     "settling": ("ordered_layers", "bottom_density_over_nc", "top_height_over_L"),
     "discharge": ("top_height_at_opening_over_L", "v_exit_7", "v_exit_10", "v_exit_12",
                   "steady_fraction_10", "density_third_out_10", "alpha_above_hole_10"),
-    "free surface": ("boundary_angle_deg",),
+    "flow pattern": ("boundary_angle_deg",),
     "vibrated floor": ("expansion_3000_0.1", "T_30000_3000_0.1", "T_30000_3000_0.2",
                        "rate_3000_0.1", "rate_3000_0.2", "T_150000_22", "rate_22"),
 }

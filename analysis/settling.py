@@ -80,6 +80,7 @@ def bed_summary(pos: np.ndarray, radius: np.ndarray, D: float, L: float) -> dict
         "bottom_density_over_nc": bottom_density(pos, D, L),
         "bottom_density_full_width_over_nc": float(lay.density[:5].mean()),
         "ordered_layers": structure.ordered_layers(lay),
+        "ordered_from_floor": structure.ordered_from_floor(lay),
         "filled_layers": int(np.sum(lay.count > 0)),
         "top_height_over_L": top / L,
         "mean_order": float(np.abs(psi6).mean()),
@@ -113,7 +114,7 @@ def statistics(case: dict) -> dict:
     f, D, L = case["final"], case["D"], case["L"]
     return {k: f[k] for k in ("bottom_density_over_nc",
                               "bottom_density_full_width_over_nc",
-                              "ordered_layers", "filled_layers",
+                              "ordered_layers", "ordered_from_floor", "filled_layers",
                               "top_height_over_L", "mean_order",
                               "crystalline_fraction")} | {
         "peak_overlap_disk_disk_over_D": case["overlap"][:, 1].max() / D,

@@ -128,8 +128,18 @@ def layers(pos: np.ndarray, D: float, width: float, psi6: np.ndarray) -> Layers:
 
 def ordered_layers(lay: Layers, fraction: float = ORDERED_FRACTION) -> int:
     """Number of layers in which at least `fraction` of the disks are
-    crystalline."""
+    crystalline, wherever they lie (ordered_from_floor: how many follow
+    each other from the floor up)."""
     return int(np.sum(np.nan_to_num(lay.crystalline) >= fraction))
+
+
+def ordered_from_floor(lay: Layers, fraction: float = ORDERED_FRACTION) -> int:
+    """Number of layers from the floor up, each with at least `fraction` of
+    its disks crystalline, before the first that has fewer: the depth the
+    order reaches without a break (the paper's "clear ordering through about
+    27 layers")."""
+    ordered = np.nan_to_num(lay.crystalline) >= fraction
+    return int(np.argmin(ordered)) if not ordered.all() else int(ordered.size)
 
 
 def density_profile(y: np.ndarray, D: float, width: float, top: float,

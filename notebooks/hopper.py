@@ -42,7 +42,7 @@ RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 
 
 rundir = Path(os.environ.get(
-    "HOPPER_RUN", figures.role_run("fig5", "discharge").path(RUNS)))
+    "HOPPER_RUN", figures.default_run("fig5").path(RUNS)))
 
 # %% [markdown]
 # ## Loading checks conservation

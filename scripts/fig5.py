@@ -1,13 +1,16 @@
 """Figure `fig5` (paper fig 5): flow patterns of the discharge through a hole.
 
-    make fig5      (its run: role `discharge`, workflow/plans/fig5.py)
+    make fig5      (roles `discharge/SEED`, one per settled bed: workflow/plans/fig5.py)
 
 Disks are coloured by the horizontal band (3 lattice rows) they started in,
 like dyed layers in an experiment, so the free-falling wedge above the hole,
 the radial flow towards it and the slower regions at the sides show as the
-bands bend. Two snapshots (about 15% and 45% of the disks out), and the
-speed of every disk at the first. Also writes FIGURES/fig5.gif, an
-animation of the same frames.
+bands bend. Two snapshots (about 15% and 45% of the disks out) of the first
+bed, and the speed of every disk when 30% are out (analysis.drain's
+ACTIVE_AT) with the boundary between the flowing and the resting disks,
+whose angle the paper reads as 60 degrees: read on every bed, its mean and
+95% interval over them. Also writes FIGURES/fig5.gif, an animation of the
+first bed's discharge.
 """
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ from matplotlib.collections import EllipseCollection
 from matplotlib.colors import ListedColormap
 from PIL import Image
 
-from analysis import contact, hopper, structure
+from analysis import contact, drain, hopper, paper, results, structure
 from scripts import figio
 
 BAND_ROWS = 3
@@ -48,33 +51,55 @@ def frame_axes(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
+def draw_boundary(ax, fig, run, active: dict, angles: dict) -> None:
+    """The first bed's speeds when the boundary is read, its boundary, and
+    the angle over the beds in the title."""
+    D = run.model["D"]
+    k = int(np.argmax(run.t >= active["t"]))
+    play = run.traj.types[k] == 1
+    speed = np.hypot(*run.traj.vel[k][play].T) / np.sqrt(run.model["g"] * D)
+    coll = disks(ax, run.traj.pos[k][play], D, speed, "magma",
+                 (0, np.percentile(speed, 98)))
+    fig.colorbar(coll, ax=ax, label="speed / sqrt(g D)", shrink=0.7)
+    ax.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")
+    lo, hi = angles["interval"]
+    spread = (f"{angles['mean']:.0f} deg [{lo:.0f}, {hi:.0f}] over {angles['n']} beds"
+              if angles["n"] > 1 else f"{angles['mean']:.0f} deg (one bed)")
+    frame_axes(ax, run, f"(c) t = {active['t']:.2f}, {run.out[k]} out: flowing "
+                        f"(> {drain.ACTIVE_SPEED} sqrt(gD)) vs resting;\n"
+                        f"boundary {spread} (paper {paper.BOUNDARY_DEG:g})")
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
-    run = hopper.load(runs["discharge"])
+    loaded = [hopper.load(d) for d in runs.values()]
+    run = loaded[0]
     D, N = run.model["D"], run.traj.n_atoms
     band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
     frames = [int(np.argmax(run.out >= f * N)) for f in FRACTIONS_OUT]
+    active = [drain.active_boundary_at(r) for r in loaded]
+    per_bed = [drain.boundary_angle(a) for a in active]
+    angles = results.mean_interval(per_bed)
 
     fig, axes = plt.subplots(1, 3, figsize=(14, 5.2), layout="constrained")
     for ax, k, letter in zip(axes[:2], frames, "ab"):
         play = run.traj.types[k] == 1
         disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
         frame_axes(ax, run, f"({letter}) t = {run.t[k]:.2f}: {run.out[k]} of {N} "
-                            f"out ({100 * run.out[k] / N:.0f}%)")
-    k = frames[0]
-    play = run.traj.types[k] == 1
-    speed = np.hypot(*run.traj.vel[k][play].T)
-    coll = disks(axes[2], run.traj.pos[k][play], D, speed, "magma",
-                 (0, np.percentile(speed, 98)))
-    fig.colorbar(coll, ax=axes[2], label="speed |v|", shrink=0.7)
-    frame_axes(axes[2], run, f"(c) speed at t = {run.t[k]:.2f}: the active region")
+                            f"out ({100 * run.out[k] / N:.0f}%), first bed")
+    draw_boundary(axes[2], fig, run, active[0], angles)
     fig.suptitle(f"Discharge through a {run.a:g} D hole, {contact.model_name(run.model)}, "
                  f"g = {run.model['g']:g}; "
                  f"{run.record['engine']}", fontsize=11)
     figio.save(fig, stem, {
         "a_over_D": run.a, "times": [run.t[k] for k in frames],
         "disks_out": [run.out[k] for k in frames], "N": N,
-        "band_rows": BAND_ROWS, "engines": figio.engines([run.record]),
+        "band_rows": BAND_ROWS, "engines": figio.engines([r.record for r in loaded]),
         "parameters": run.model,
+        "boundary": {"fraction_out": drain.ACTIVE_AT, "active_speed_over_sqrt_gD":
+                     drain.ACTIVE_SPEED, "paper_deg": paper.BOUNDARY_DEG,
+                     "t": [a["t"] for a in active],
+                     "flanks_deg": [[a["angle_left"], a["angle_right"]] for a in active],
+                     "angle_deg_seeds": per_bed, "angle_deg": angles},
         "animation": f"{Path(stem).name}.gif",
     })
     plt.close(fig)

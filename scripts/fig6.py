@@ -23,8 +23,9 @@ from scripts import figio
 WINDOW = 25
 
 
-def draw_exits(ax, run, row, colour) -> None:
-    """(a) one hole's exit velocities, running mean, stages, the paper's."""
+def draw_exits(ax, run, row, colour, label: str) -> None:
+    """(a1, a2, ...) one hole's exit velocities (the first bed), running
+    mean, stages, the steady mean over the beds and the paper's."""
     ex = run.exits
     ax.plot(ex.t, ex.speed, ".", ms=2, color=colour, alpha=0.5)
     ax.plot(ex.t, hopper.running_mean(ex.speed, WINDOW), color="k", lw=1,
@@ -37,9 +38,9 @@ def draw_exits(ax, run, row, colour) -> None:
     if ref:
         ax.axhline(ref, color="grey", ls="--", lw=1, label=f"paper {ref}")
     ax.set_ylabel("exit velocity -vy")
-    ax.set_title(f"(a) a = {run.a:g} D: v/sqrt(ga) = {row['v_over_sqrt_ga']:.2f}, "
-                 f"{100 * row['steady_fraction']:.0f}% out in the steady stage",
-                 fontsize=9)
+    ax.set_title(f"({label}) a = {run.a:g} D, exits of the first bed; over the beds\n"
+                 f"v/sqrt(ga) = {row['v_over_sqrt_ga']:.2f}, "
+                 f"{100 * row['steady_fraction']:.0f}% out in the steady stage", fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
     ax.set_ylim(0, None)
 
@@ -50,7 +51,8 @@ def draw_depth_and_rate(ax_h, ax_r, runs, rows) -> None:
         colour = f"C{k}"
         b = hopper.depth_bins(run, row)
         ax_h.errorbar(b["sqrt_h"], b["v"], yerr=b["v_err"], marker="o", color=colour,
-                      capsize=2, label=f"a = {run.a:g} D: slope {row['depth_slope']:.2f} "
+                      capsize=2, label=f"a = {run.a:g} D (first bed); slope over "
+                                       f"{row['n_seeds']} beds {row['depth_slope']:.2f} "
                                        f"+- {row['depth_slope_err']:.2f}")
         edges = np.arange(0.0, run.exits.t[-1] + 0.05, 0.05)
         ax_r.step(edges[:-1], hopper.discharge_rate(run.exits.t, edges), where="post",
@@ -60,7 +62,8 @@ def draw_depth_and_rate(ax_h, ax_r, runs, rows) -> None:
               label=f"fluid: sqrt(2 g h), slope {np.sqrt(2 * runs[0].model['g']):.2f}")
     ax_h.set_xlabel("sqrt(fill height h / L)")
     ax_h.set_ylabel("mean exit velocity (steady stage, binned by h)")
-    ax_h.set_title("(b) depth dependence against Torricelli", fontsize=9)
+    ax_h.set_title("(b) depth dependence against Torricelli\n(points: the first bed's "
+                   "steady stage binned by h)", fontsize=9)
     ax_h.legend(fontsize=7)
     ax_r.set_xlabel("t / tau")
     ax_r.set_ylabel("disks out per tau")
@@ -69,18 +72,31 @@ def draw_depth_and_rate(ax_h, ax_r, runs, rows) -> None:
 
 
 def draw_above(ax_s, above: dict) -> None:
-    """(d) density and alpha above the middle hole as the bed drains."""
+    """(d) density and alpha above the middle hole as the bed drains (the
+    first bed), with the paper's numbers: the density from 0.95 to 0.80 n_c
+    by a third out, alpha about 0.5."""
     ax_s.plot(above["fraction_out"], above["density_over_nc"], color="C0",
               label="density / n_c")
+    ax_s.plot([0.0, 1 / 3], [paper.DENSITY_ABOVE_HOLE_START,
+                             paper.NUMBERS["density_third_out_10"].value],
+              "s", color="C0", mfc="none", ms=8, label="the paper's density")
     ax_s.set_xlabel("fraction of disks out")
     ax_s.set_ylabel("density / n_c", color="C0")
     ax_s.axvline(1 / 3, color="grey", lw=0.8, ls=":")
     twin = ax_s.twinx()
     twin.semilogy(above["fraction_out"], above["alpha"], color="C3")
-    twin.axhline(0.5, color="C3", lw=0.8, ls=":")
+    twin.axhline(paper.NUMBERS["alpha_above_hole_10"].value, color="C3", lw=0.8, ls=":")
     twin.set_ylabel("alpha = m g D / T", color="C3")
-    ax_s.set_title(f"(d) above the {above['a_over_D']:g} D hole, 5 D high;\n"
-                   "paper: 0.95 -> 0.80 n_c by 1/3 out (dotted), alpha ~ 0.5", fontsize=9)
+    # the bed at rest before the flow reaches the region has alpha ~ 1e5:
+    # off the scale, which would flatten the flowing part
+    flowing = above["alpha"][above["fraction_out"] > 0.02]
+    finite = flowing[np.isfinite(flowing)]
+    if finite.size:
+        twin.set_ylim(0.3 * finite.min(), 3.0 * finite.max())
+    ax_s.legend(fontsize=7, loc="lower left")
+    ax_s.set_title(f"(d) above the {above['a_over_D']:g} D hole (as wide, 5 D high), "
+                   f"first bed; paper:\n0.95 -> 0.80 n_c by 1/3 out (squares), alpha ~ 0.5 "
+                   f"(red dotted;\nalpha of the bed at rest is off the scale)", fontsize=9)
 
 
 def paper_rows(rows: list[dict], D: float) -> None:
@@ -115,7 +131,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     ax_r = fig.add_subplot(grid[: max(1, len(runs) // 2), 2])
     ax_s = fig.add_subplot(grid[max(1, len(runs) // 2):, 2]) if len(runs) > 1 else None
     for k, (run, row) in enumerate(zip(runs, rows)):
-        draw_exits(ax_v[k], run, row, f"C{k}")
+        draw_exits(ax_v[k], run, row, f"C{k}", f"a{k + 1}")
     ax_v[-1].set_xlabel("t / tau")
     draw_depth_and_rate(ax_h, ax_r, runs, rows)
     above = hopper.above_hole_series(min(runs, key=lambda r: abs(r.a - 10)))

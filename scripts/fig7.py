@@ -72,7 +72,20 @@ def holed_entry(ax_time, members: list, count: int | None) -> dict:
             **averaged(members, count)}
 
 
-def draw_floor(ax, loaded, floor: str) -> None:
+def mean_text(mean: dict, key: str, scale: float = 1.0) -> str:
+    """A floor's number over its beds: the mean, with +- its standard
+    error (to two figures, at most three decimals) where there are two beds
+    or more."""
+    value, sem = scale * mean[key], scale * mean[f"{key}_sem"]
+    if not (np.isfinite(sem) and sem > 0):
+        return f"{value:.2g}" if abs(value) < 100 else f"{value:.0f}"
+    decimals = int(min(max(0, 1 - np.floor(np.log10(sem))), 3))
+    return f"{value:.{decimals}f} +- {sem:.{decimals}f}"
+
+
+def draw_floor(ax, loaded, floor: str, mean: dict) -> None:
+    """The first bed's last frame, titled with the floor's numbers over its
+    beds (mean: averaged)."""
     s, traj, model, scene, _ = loaded
     D, L, H = model["D"], scene["L"], scene["H"]
     figio.draw_disks(ax, traj.pos[-1], D, FLOOR_COLOURS[floor])
@@ -81,11 +94,15 @@ def draw_floor(ax, loaded, floor: str) -> None:
     ax.set_xlim(-0.02, L + 0.02)
     ax.set_ylim(-0.02, H + 0.02)
     ax.set_aspect("equal")
-    ax.set_title(f"{floor} floor, t = {s['t'][-1]:.2f}\n"
-                 + (f"expansion {100 * s['expansion']:.0f}%, "
-                    if np.isfinite(s["expansion"]) else
-                    f"no free surface, centre of mass +{100 * s['com_expansion']:.0f}%, ")
-                 + f"kT {s['T_initial']:.2g} -> {s['T_final']:.2g}", fontsize=9)
+    n = mean["n_seeds"]
+    surface = (f"expansion {mean_text(mean, 'expansion', 100)}%"
+               if np.isfinite(mean["expansion"]) else
+               f"no free surface, centre of mass +{mean_text(mean, 'com_expansion', 100)}%")
+    ax.set_title(f"{floor} floor, t = {s['t'][-1]:.2f} "
+                 + ("(one bed)" if n == 1 else f"(first of {n} beds);\nmeans over the beds: ")
+                 + ("\n" if n == 1 else "")
+                 + f"{surface},\nkT {mean['T_initial']:.2g} -> {mean_text(mean, 'T_final')}",
+                 fontsize=8)
 
 
 def floor_entry(row, k: int, members: list, floor: str, count: int | None) -> dict:
@@ -94,7 +111,8 @@ def floor_entry(row, k: int, members: list, floor: str, count: int | None) -> di
     loaded = members[0]
     s, traj, model, scene, d = loaded
     D, L, H = model["D"], scene["L"], scene["H"]
-    draw_floor(row[k], loaded, floor)
+    mean = averaged(members, count)
+    draw_floor(row[k], loaded, floor, mean)
     late = np.flatnonzero(s["t"] >= 0.5 * scene["t_run"])
     prof = vibration.profiles(traj, s["floor_y"], late, D, L, H)
     prof0 = vibration.profiles(traj, s["floor_y"], np.array([0]), D, L, H)
@@ -105,12 +123,11 @@ def floor_entry(row, k: int, members: list, floor: str, count: int | None) -> di
     row[3].plot(prof["temperature"], prof["y"], color=c, label=floor)
     row[4].plot(s["t"], s["bed_height"], color=c, label=f"{floor}: bed height")
     row[4].plot(s["t"], s["com_height"], color=c, ls=":", label=f"{floor}: centre of mass")
-    mean = averaged(members, count)
     events = mean["collision_events_rate"]
     if floor == "stationary" and np.isfinite(mean["T_at_paper_count"]):
         row[4].axvline(mean["t_paper_count"], color="k", ls="--", lw=0.8,
                        label=f"{count} collisions (stationary): kT "
-                             f"{mean['T_at_paper_count']:.3g}")
+                             f"{mean_text(mean, 'T_at_paper_count')}")
     return {"Gamma": s["Gamma"], "omega_tau_c": s["omega_tau_c"],
             "omega_tau_c_events": scene["omega"] / events if events > 0 else float("inf"),
             **mean, "e": model["e"], "e_t": model["e_t"], "g": model["g"],
@@ -131,11 +148,13 @@ def label_row(row, omega: float, A_D: float, headline: dict) -> None:
     row[3].legend(fontsize=7)
     row[4].set_xlabel("t [tau]")
     row[4].set_ylabel("height above the floor [L]")
-    row[4].legend(fontsize=7, ncol=2)
+    # below the panel: inside, it hides the curves of one regime or another
+    row[4].legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     ref = paper.VIBRATED.get(omega) or {}
     row[4].set_title(f"omega = {omega:g}, A = {A_D:g} D: Gamma = {headline['Gamma']:.3g}\n"
                      f"collisions per disk per tau, stationary floor: "
-                     f"{headline['collision_events_rate']:.0f}"
+                     f"{mean_text(headline, 'collision_events_rate')} "
+                     f"({headline['n_seeds']} beds)"
                      + (f" (paper {ref['collision_rate']:g})" if ref else ""), fontsize=9)
 
 

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import EllipseCollection
 
-from analysis import paper, settling, structure
+from analysis import paper, settling, structure, trajectory
 from analysis.trajectory import DataError
 from scripts import figio
 
@@ -74,7 +74,9 @@ def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
     ax_ord.set_xlabel("per layer")
     ax_ord.set_ylabel("height y / L")
     ax_ord.set_title(f"(e) order: {run['final']['ordered_layers']} vs "
-                     f"{gas['final']['ordered_layers']} ordered layers;\n"
+                     f"{gas['final']['ordered_layers']} ordered layers (from the floor "
+                     f"without a break:\n{run['final']['ordered_from_floor']} vs "
+                     f"{gas['final']['ordered_from_floor']}); "
                      f"top at {run['final']['top_height_over_L']:.3f} L", fontsize=9)
     ax_ord.set_xlim(0, 1.02)
     ax_ord.legend(fontsize=7, loc="upper left")
@@ -88,8 +90,19 @@ def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
     ax_ke.legend(fontsize=8)
 
 
+def load_bed(rundir) -> dict:
+    """settling.load, or a DataError naming the run where its disks form
+    no bed (too few of them to touch: a lattice side too small)."""
+    try:
+        return settling.load(rundir)
+    except ValueError as err:
+        side = int(float(trajectory.read_run(rundir)["inputs"]["side"]))
+        raise DataError(f"{rundir}: {err}: a lattice side of {side} ({side * side} disks) "
+                        "is too few disks for a bed; the figure needs a larger SIDE") from None
+
+
 def main(stem: str, runs: dict, facts: dict) -> None:
-    run, gas = settling.load(runs["settled"]), settling.load(runs["elastic"])
+    run, gas = load_bed(runs["settled"]), load_bed(runs["elastic"])
     if gas["model"]["e"] != 1.0:
         raise DataError(f"{runs['elastic']}: the elastic contrast must have e = 1, not "
                         f"{gas['model']['e']:g}")
@@ -106,7 +119,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     settled = settling.statistics(run)
     figio.save(fig, stem, {
         **{k: settled[k] for k in ("bottom_density_over_nc", "ordered_layers",
-                                   "top_height_over_L")},
+                                   "ordered_from_floor", "top_height_over_L")},
         "settle_time": t_settle,
         "engines": figio.engines([run["record"]]),
         "np": run["record"]["np"],

@@ -113,9 +113,10 @@ def draw_jams(ax, jams: dict) -> None:
                         label=engine if row is next(iter(table.values())) else None)
             ax.annotate(f"{row['jammed']}/{row['n_seeds']}", (row["a_over_D"] + (j - 1) * 0.15, p),
                         textcoords="offset points", xytext=(4, 4), fontsize=7)
+    n_stop = sorted({row["n_stop"] for table in jams.values() for row in table.values()})
     ax.set_ylim(-0.03, 1.03)
     ax.set_xlabel("hole width a / D")
-    ax.set_ylabel("P(jam before n_stop out)")
+    ax.set_ylabel(f"P(jam before {' or '.join(map(str, n_stop))} disks are out)")
     ax.set_title("(d) fig 4: does the paper's rule jam? (95% Wilson)", fontsize=9)
     ax.legend(fontsize=7)
 
@@ -210,8 +211,10 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     cost = costs(groups)
     draw_costs(axes[1, 2], cost)
     fig.suptitle("Soft disks against event-driven hard disks, the paper's rule, "
-                 f"D = {facts['D']:g} L ({len(next(iter(scenes.values()))['ordered_layers'])} "
-                 "lattice seeds per engine)", fontsize=11)
+                 f"D = {facts['D']:g} L ((c), (e): "
+                 f"{len(next(iter(scenes.values()))['ordered_layers'])} lattice seeds per "
+                 "engine; (a), (b): one run a point; (d): the beds each point counts)",
+                 fontsize=11)
     # the engines' versions from every finished run (a recorded collapse too)
     records = [trajectory.read_json(d / "done.json") for d in dict.fromkeys(runs.values())]
     figio.save(fig, stem, {

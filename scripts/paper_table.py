@@ -6,10 +6,8 @@ figure used; everything else (N = 900, e, g = 40, kT = 1, the holes in D,
 A in D, omega) it states, and is kept. So each of its figures is rebuilt at
 each D of setting DIAMETERS with nothing else changed, SEEDS lattice seeds
 each, for each tangential model (roles `MODEL/D/settle/SEED`,
-`MODEL/D/hole/A/SEED`, `MODEL/D/vibrate/REGIME/SEED`, `coulomb/D/drain`:
-workflow/plans/paper_table.py; the numbers: analysis.fidelity). The drain
-(fig 3's boundary angle) has Coulomb friction, as fig 3 drains: its row
-stands with each model.
+`MODEL/D/hole/A/SEED`, `MODEL/D/vibrate/REGIME/SEED`:
+workflow/plans/paper_table.py; the numbers: analysis.fidelity).
 For each number: the paper's value, ours at each D with its error, the D
 whose value lies nearest (`best_D`) and whether it agrees there within two
 errors (`consistent_at_best_D`); per scene, the D where its numbers lie
@@ -19,6 +17,7 @@ number, and the table.
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+import matplotlib.ticker as mticker
 import numpy as np
 
 from analysis import fidelity, paper, trajectory
@@ -41,6 +40,10 @@ def draw_groups(axes, tables: dict, groups: dict, diameters: list[float]) -> Non
                             ls=styles.get(model, ":"),
                             label=row["number"] if model == "rule" else None)
         ax.axhline(1.0, color="k", lw=1)
+        # ratios: a factor of two above and below the paper's lie alike
+        ax.set_yscale("log")
+        ax.yaxis.set_major_formatter(mticker.FormatStrFormatter("%g"))
+        ax.yaxis.set_minor_formatter(mticker.FormatStrFormatter("%g"))
         ax.set_xticks(diameters)
         ax.set_ylabel("ours / the paper's")
         best = {m: g[scene]["best_D"] for m, g in groups.items() if scene in g}
@@ -55,25 +58,25 @@ def draw_groups(axes, tables: dict, groups: dict, diameters: list[float]) -> Non
 def draw_table(ax_t, table: list[dict], diameters: list[float]) -> None:
     cells = [[row["number"], f"{row['paper']:g}"]
              + [f"{row['ours'][f'{D:g}']['value']:.3g} +- {row['ours'][f'{D:g}']['error']:.2g}"
-                for D in diameters] + [f"{row['best_D']:g}"] for row in table]
+                for D in diameters]
+             + [f"{row['best_D']:g}" + ("" if row["best_D_resolved"] else " (not resolved)")]
+             for row in table]
     ax_t.axis("off")
     ax_t.set_title("the paper's rule", fontsize=10)
     cell_table = ax_t.table(cellText=cells, colLabels=["number", "paper"]
                             + [f"D = {D:g}" for D in diameters] + ["nearest D"],
-                            loc="center", cellLoc="center")
+                            loc="upper center", cellLoc="center")
     cell_table.auto_set_font_size(False)
     cell_table.set_fontsize(8)
     cell_table.scale(1.0, 1.35)
 
 
 def by_model(runs: dict) -> dict:
-    """{model: [run directories]}: the drain (Coulomb friction) joins every
-    model's numbers."""
+    """{model: [run directories]}, by the roles' first part."""
     out = {}
     for role, d in runs.items():
         out.setdefault(role.split("/")[0], []).append(d)
-    drains = out.pop("coulomb", [])
-    return {model: dirs + drains for model, dirs in out.items()}
+    return out
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:

@@ -86,7 +86,7 @@ def test_real_discharge(shared_scene):
     lines near the lattice's 60 degrees (measured 64-65 at the contact
     model's stiffer default; in fig3 at the hopper's setting 50 and 62; band
     50-75)."""
-    from analysis import hopper
+    from analysis import drain, hopper
 
     run = hopper.load(shared_scene("hopper", "lammps", D=SETTLED_D, a=8, mu=0.5,
                                    mu_wall=0.5, t_max=0.8, t_quiet=0.1))
@@ -98,12 +98,8 @@ def test_real_discharge(shared_scene):
         x, h = surface.free_surface(run.traj.pos[k][play], D, L, 0.9 * L)
         bottoms.append(h[(x > 0.3 * L) & (x < 0.7 * L)].min())
     assert np.all(np.diff(bottoms) < 0), bottoms
-    k = int(np.argmax(run.out >= 0.3 * run.traj.n_atoms))
-    play = run.traj.types[k] == 1
-    rows = np.arange(1, 25) * structure.ROW * D
-    *_, a_left, a_right = surface.active_boundary(
-        run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L,
-        0.2 * np.sqrt(run.model["g"] * D), rows)
+    active = drain.active_boundary_at(run, 0.3)
+    a_left, a_right = active["angle_left"], active["angle_right"]
     assert 50 < a_left < 75 and 50 < a_right < 75, (a_left, a_right)
     out = run_notebook("free_surface.py", HOPPER_RUN=str(run.path))
     assert "boundary at" in out

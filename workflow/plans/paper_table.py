@@ -2,13 +2,13 @@
 each disk diameter D of its range, 0.02-0.03 L (setting DIAMETERS), with
 nothing else changed, SEEDS lattice seeds each, for each tangential model
 of MODELS (the paper's rule and frictionless disks, workflow/plans/
-models.py): the settled bed, fig 6's discharges (HOLES), fig 3's drain
-(Coulomb friction, as fig 3 drains), fig 7's regimes on the paper's
+models.py): the settled bed, fig 6's discharges (HOLES; the 10 D one is fig
+5's, where the paper reads its flowing/resting boundary), fig 7's regimes on the paper's
 stationary floor in its unit box (omega = 3000 over the 5 D hole the text
 mentions)."""
 from analysis.fidelity import regime_key
 from workflow.figures import Figure, Plan
-from workflow.plans import fig3, fig7, models
+from workflow.plans import fig7, models
 
 HOLES = (7, 10, 12)
 # fig 7's regimes and box, on its stationary floor (with its hole where it has one)
@@ -37,8 +37,6 @@ def plan(settings: dict) -> list[Plan]:
     for D in settings["diameters"]:
         for name in settings["models"]:
             out += model_plans(name, D, settings["seeds"])
-        out.append(Plan("hopper", {"D": D, **fig3.DRAIN}, frozenset({"dispersity"}),
-                        f"coulomb/{D:g}/drain"))
     return out
 
 
