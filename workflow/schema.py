@@ -546,8 +546,9 @@ def parse_name(name: str) -> dict[str, str]:
     for token in tokens[1:-1]:
         value, sep, next_key = token.partition(SEP)
         if not sep or not value or not next_key:
-            raise ParameterError(f"run name {name!r}: cannot split {token!r} into "
-                                 f"value{SEP}key")
+            raise ParameterError(f"run name {name!r}: after {key}{KV} comes {token!r}, not "
+                                 f"VALUE{SEP}NEXT_KEY: each key{KV}value is joined to the next "
+                                 f"by {SEP!r} and holds one {KV!r}")
         if key in out:
             raise ParameterError(f"run name {name!r}: {key} appears twice")
         out[key], key = value, next_key
