@@ -49,7 +49,7 @@ def draw_depth_and_rate(ax_h, ax_r, runs, rows) -> None:
     """(b) v against sqrt(h) in the steady stage, binned; (c) the rate."""
     for k, (run, row) in enumerate(zip(runs, rows)):
         colour = f"C{k}"
-        b = hopper.depth_bins(run, row)
+        b = row["depth_bins_first_bed"]
         ax_h.errorbar(b["sqrt_h"], b["v"], yerr=b["v_err"], marker="o", color=colour,
                       capsize=2, label=f"a = {run.a:g} D (first bed); slope over "
                                        f"{row['n_seeds']} beds {row['depth_slope']:.2f} "
@@ -133,6 +133,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     for k, (run, row) in enumerate(zip(runs, rows)):
         draw_exits(ax_v[k], run, row, f"C{k}", f"a{k + 1}")
     ax_v[-1].set_xlabel("t / tau")
+    for run, row in zip(runs, rows):
+        row["depth_bins_first_bed"] = hopper.depth_bins(run, row)
     draw_depth_and_rate(ax_h, ax_r, runs, rows)
     above = hopper.above_hole_series(min(runs, key=lambda r: abs(r.a - 10)))
     if ax_s is not None:
