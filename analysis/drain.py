@@ -16,6 +16,7 @@ from .hopper import JAMMED, HopperRun
 N_PROFILES = 7
 ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
 ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
+MIN_DIP_D = 2.0      # a surface dips where it lies this many D below its rims
 
 
 def profile_frames(out: np.ndarray, n: int = N_PROFILES, flowing: float = 0.95) -> np.ndarray:
@@ -41,7 +42,9 @@ def profiles_and_tips(run: HopperRun) -> tuple[list[dict], list[dict]]:
         x, h = surface.free_surface(run.traj.pos[k][play], D, L, height)
         dip = surface.find_dip(x, h, margin=2 * D)
         profiles.append({"t": float(run.t[k]), "out": int(run.out[k]), "x": x, "h": h})
+        # shallower than MIN_DIP_D: a lattice surface's own roughness, no dip
         tips.append({"t": float(run.t[k]), "x": dip.x, "depth": dip.depth,
+                     "dips": bool(dip.depth >= MIN_DIP_D * D),
                      "left": dip.left, "right": dip.right})
     return profiles, tips
 
@@ -65,19 +68,26 @@ def extract(run: HopperRun) -> dict:
 def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT) -> dict:
     """The boundary between the flowing disks (faster than ACTIVE_SPEED
     sqrt(g D)) and the resting ones, in the first frame with `fraction` of
-    the disks out: its time t [T], the heights of the rows it is read at,
-    its x on either side of the hole [L] and each flank's angle from the
-    horizontal [deg] (analysis.surface.active_boundary; nan where a flank
-    has too few rows). The paper reads its fig 5's "sharp boundary between
-    the active regime and the passive regime" as 60 degrees."""
+    the disks out (`frame`): its time t [T], the heights of the rows it is
+    read at, its x on either side of the hole [L] and each flank's angle
+    from the horizontal [deg] (analysis.surface.active_boundary; nan where
+    a flank has too few rows). A run that never has that many out (a jam)
+    has no such frame: `frame` None and every number nan. The paper reads
+    its fig 5's "sharp boundary between the active regime and the passive
+    regime" as 60 degrees."""
     D, L = run.model["D"], run.scene["L"]
-    k = int(np.argmax(run.out >= fraction * run.traj.n_atoms))
-    play = run.traj.types[k] == 1
     rows = np.arange(1, 25) * structure.ROW * D
+    reached = np.flatnonzero(run.out >= fraction * run.traj.n_atoms)
+    if not reached.size:
+        nan = np.full(len(rows), np.nan)
+        return {"frame": None, "t": float("nan"), "rows": rows, "left": nan, "right": nan,
+                "angle_left": float("nan"), "angle_right": float("nan")}
+    k = int(reached[0])
+    play = run.traj.types[k] == 1
     speed = ACTIVE_SPEED * np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
         run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L, speed, rows)
-    return {"t": float(run.t[k]), "rows": rows, "left": left, "right": right,
+    return {"frame": k, "t": float(run.t[k]), "rows": rows, "left": left, "right": right,
             "angle_left": a_left, "angle_right": a_right}
 
 

@@ -22,18 +22,16 @@ import numpy as np
 from analysis import drain, hopper, paper
 from scripts import figio
 
-# a surface dips where it lies this many D below its rims
-MIN_DIP_D = 2.0
 RUNS = {"lattice": "lattice bed", "friction_bed": "bed settled with friction",
         "polydisperse": "polydisperse bed"}
 
 
-def tip_text(tip: dict, D: float) -> str:
+def tip_text(tip: dict) -> str:
     """A profile's dip in the legend: its flanks' angles, or that it has no
-    dip (shallower than MIN_DIP_D diameters: a lattice surface's own
-    roughness) or no flank to fit."""
-    if not tip["depth"] >= MIN_DIP_D * D:
-        return f"no dip (< {MIN_DIP_D:g} D deep)"
+    dip (analysis.drain: shallower than MIN_DIP_D diameters) or no flank to
+    fit."""
+    if not tip["dips"]:
+        return f"no dip (< {drain.MIN_DIP_D:g} D deep)"
     angle = [f"{a:.0f}" if np.isfinite(a) else "-" for a in (tip["left"], tip["right"])]
     return f"tip {angle[0]}/{angle[1]} deg"
 
@@ -46,7 +44,7 @@ def draw_bed(ax_p, ax_a, run, res, name) -> None:
     for i, (p, tip) in enumerate(zip(res["profiles"], res["tips"])):
         c = cmap(i / max(1, len(res["profiles"]) - 1))
         ax_p.plot(p["x"], p["h"], color=c,
-                  label=f"t = {p['t']:.2f} ({p['out']} out): {tip_text(tip, D)}")
+                  label=f"t = {p['t']:.2f} ({p['out']} out): {tip_text(tip)}")
     lo, hi = run.scene["hole_lo"], run.scene["hole_hi"]
     ax_p.plot([0, lo], [0, 0], "k", [hi, L], [0, 0], "k", lw=2)
     for ax in (ax_p, ax_a):
@@ -78,10 +76,10 @@ def summary(runs, names, results, facts) -> dict:
     return {
         "times": [p["t"] for p in first["profiles"]],
         "profiles": [{"x": p["x"], "h": p["h"]} for p in first["profiles"]],
-        "tip_angle_deg": [{"t": t["t"], "left": t["left"], "right": t["right"]}
-                          for t in first["tips"]],
+        "tip_angle_deg": [{"t": t["t"], "left": t["left"], "right": t["right"],
+                           "dips": t["dips"]} for t in first["tips"]],
         "dip_depth": [t["depth"] for t in first["tips"]],
-        "min_dip_D": MIN_DIP_D,
+        "min_dip_D": drain.MIN_DIP_D,
         "repose_angle_deg": first["repose_angle_deg"],
         "active_boundary_angle_deg": drain.boundary_angle(first["active"]),
         "runs": [{"name": n, "repose_angle_deg": r["repose_angle_deg"],

@@ -51,11 +51,11 @@ def frame_axes(ax, run, title):
     ax.set_title(title, fontsize=9)
 
 
-def draw_boundary(ax, fig, run, active: dict, angles: dict) -> None:
+def draw_boundary(ax, fig, run, active: dict, angles: dict, per_bed: list) -> None:
     """The first bed's speeds when the boundary is read, its boundary, and
-    the angle over the beds in the title."""
+    the angle over the beds in the title (per_bed: each bed's angle)."""
     D = run.model["D"]
-    k = int(np.argmax(run.t >= active["t"]))
+    k = active["frame"] if active["frame"] is not None else run.traj.n_frames - 1
     play = run.traj.types[k] == 1
     speed = np.hypot(*run.traj.vel[k][play].T) / np.sqrt(run.model["g"] * D)
     coll = disks(ax, run.traj.pos[k][play], D, speed, "magma",
@@ -63,9 +63,11 @@ def draw_boundary(ax, fig, run, active: dict, angles: dict) -> None:
     fig.colorbar(coll, ax=ax, label="speed / sqrt(g D)", shrink=0.7)
     ax.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")
     lo, hi = angles["interval"]
-    spread = (f"{angles['mean']:.0f} deg [{lo:.0f}, {hi:.0f}] over {angles['n']} beds"
-              if angles["n"] > 1 else f"{angles['mean']:.0f} deg (one bed)")
-    frame_axes(ax, run, f"(c) t = {active['t']:.2f}, {run.out[k]} out: flowing "
+    n, beds = angles["n"], len(per_bed)
+    spread = (f"{angles['mean']:.0f} deg [{lo:.0f}, {hi:.0f}] over {n} of {beds} beds" if n > 1
+              else f"{angles['mean']:.0f} deg ({n} of {beds} beds)" if n == 1
+              else f"none read ({beds} beds)")
+    frame_axes(ax, run, f"(c) t = {run.t[k]:.2f}, {run.out[k]} out: flowing "
                         f"(> {drain.ACTIVE_SPEED} sqrt(gD)) vs resting;\n"
                         f"boundary {spread} (paper {paper.BOUNDARY_DEG:g})")
 
@@ -86,7 +88,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         disks(ax, run.traj.pos[k][play], D, band[play], BANDS, (0, 1))
         frame_axes(ax, run, f"({letter}) t = {run.t[k]:.2f}: {run.out[k]} of {N} "
                             f"out ({100 * run.out[k] / N:.0f}%), first bed")
-    draw_boundary(axes[2], fig, run, active[0], angles)
+    draw_boundary(axes[2], fig, run, active[0], angles, per_bed)
     fig.suptitle(f"Discharge through a {run.a:g} D hole, {contact.model_name(run.model)}, "
                  f"g = {run.model['g']:g}; "
                  f"{run.record['engine']}", fontsize=11)

@@ -74,12 +74,12 @@ def holed_entry(ax_time, members: list, count: int | None) -> dict:
 
 def mean_text(mean: dict, key: str, scale: float = 1.0) -> str:
     """A floor's number over its beds: the mean, with +- its standard
-    error (to two figures, at most three decimals) where there are two beds
-    or more."""
+    error (to two figures, the mean to as many decimals) where there are two
+    beds or more."""
     value, sem = scale * mean[key], scale * mean[f"{key}_sem"]
     if not (np.isfinite(sem) and sem > 0):
-        return f"{value:.2g}" if abs(value) < 100 else f"{value:.0f}"
-    decimals = int(min(max(0, 1 - np.floor(np.log10(sem))), 3))
+        return f"{value:.3g}" if abs(value) < 1000 else f"{value:.0f}"
+    decimals = int(max(0, 1 - np.floor(np.log10(sem))))
     return f"{value:.{decimals}f} +- {sem:.{decimals}f}"
 
 

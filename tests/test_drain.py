@@ -12,13 +12,10 @@ D, L = 0.025, 1.0
 
 
 def test_profiles_span_the_flow_and_end_on_the_pile():
-    # 800 disks out over 50 frames, then 20 more creeping out over 200
+    # 800 disks out over 50 frames, then 20 more creeping out over 200:
+    # 95% of the 820 (779) are out at frame 48, 800 * 48 / 49 = 783.7
     out = np.concatenate([np.linspace(0, 800, 50), np.linspace(800, 820, 200)])
-    frames = drain.profile_frames(out, n=7)
-    end = int(np.argmax(out >= 0.95 * out[-1]))
-    assert end < 50                                   # the flowing part, not the creep
-    assert frames[0] == 0 and frames[-2] == end and frames[-1] == len(out) - 1
-    assert len(frames) == 7 and np.all(np.diff(frames) > 0)
+    assert list(drain.profile_frames(out, n=7)) == [0, 9, 19, 28, 38, 48, 249]
 
 
 def test_profiles_of_a_drain_with_no_exit_span_the_run():
@@ -60,3 +57,7 @@ def test_the_boundary_is_read_when_the_fraction_is_out(angle=60.0):
     # at rest, when none are out yet, nothing flows and there is no boundary
     still = drain.active_boundary_at(run, fraction=0.0)
     assert still["t"] == 0.0 and np.isnan(drain.boundary_angle(still))
+    # a run that never has that many out (a jam) has no frame to read it on
+    jammed = drain.active_boundary_at(run, fraction=0.5)
+    assert jammed["frame"] is None and np.isnan(jammed["t"])
+    assert np.isnan(drain.boundary_angle(jammed))

@@ -37,9 +37,9 @@ def test_triangular_lattice_is_ordered_and_close_packed():
 
 
 def test_order_from_the_floor_stops_at_the_first_disordered_layer():
-    """A triangular lattice 20 rows high with rows 8-9 shuffled: the layers
-    from the floor up to the disturbed band (whose neighbours may lose
-    order too) are ordered without a break, and the ten above it again."""
+    """A triangular lattice 20 rows high with rows 8-9 (from 0) shuffled:
+    the 8 rows below them are ordered without a break, the 10 above them
+    again, 18 in all."""
     pos = triangular(20, 30)
     rng = np.random.default_rng(3)
     row = np.rint((pos[:, 1] / D - 0.5) / structure.ROW).astype(int)
@@ -47,11 +47,8 @@ def test_order_from_the_floor_stops_at_the_first_disordered_layer():
     pos[band, 0] += rng.uniform(-0.3, 0.3, band.sum()) * D
     pos[band, 1] += rng.uniform(-0.2, 0.2, band.sum()) * D
     lay = structure.layers(pos, D, 30.5 * D, structure.hexatic_order(pos, D))
-    ordered = np.nan_to_num(lay.crystalline) >= structure.ORDERED_FRACTION
-    first_break = int(np.argmin(ordered))
-    assert 0 < first_break <= 8 and ordered[10:].all()
-    assert structure.ordered_from_floor(lay) == first_break
-    assert structure.ordered_layers(lay) > structure.ordered_from_floor(lay)
+    assert structure.ordered_from_floor(lay) == 8
+    assert structure.ordered_layers(lay) == 18
     whole = structure.layers(triangular(20, 30), D, 30.5 * D,
                              structure.hexatic_order(triangular(20, 30), D))
     assert structure.ordered_from_floor(whole) == structure.ordered_layers(whole) == 20

@@ -194,16 +194,22 @@ def test_a_setting_no_figure_takes_is_refused():
 
 def test_a_setting_left_in_the_environment_is_named_not_read(capsys):
     """E=1.5 make fig6 builds the default figure (make hands its recipes only
-    the command line's settings) and says that it did not read E; make -e
-    (the environment overrides) reads it."""
+    the command line's settings) and says that it did not read E; make -e,
+    whose MAKEFLAGS holds none of the command line's settings (make 4.3:
+    `e -- $(MAKEOVERRIDES)`, or `e` alone), is refused; other switches
+    (-k, -j2) are not."""
     args = build.parse_args(["fig6", "--from-make"])
     settings = build.from_make(args, {"E": "1.5", "MAKEFLAGS": ""})
     assert settings == {}
     assert "not read from the environment: E=1.5" in capsys.readouterr().err
-    settings = build.from_make(args, {"E": "0.9", "MAKEFLAGS": " -- E=0.9"})
-    assert settings == {"e": "0.9"} and "not read" not in capsys.readouterr().err
-    settings = build.from_make(args, {"E": "0.9", "MAKEFLAGS": "e -- $(MAKEOVERRIDES)"})
-    assert settings == {"e": "0.9"} and "not read" not in capsys.readouterr().err
+    settings = build.from_make(args, {"E": "0.9", "mu": "0.5",
+                                      "MAKEFLAGS": " -- E=0.9 mu=0.5"})
+    assert settings == {"e": "0.9", "mu": "0.5"} and "not read" not in capsys.readouterr().err
+    for flags in ("e -- $(MAKEOVERRIDES)", "e", "ke -- $(MAKEOVERRIDES)"):
+        with pytest.raises(build.BuildError, match="make -e hides"):
+            build.from_make(args, {"E": "0.9", "MAKEFLAGS": flags})
+    for flags in ("k -- E=0.9", " -j2 --jobserver-auth=3,4 -- E=0.9"):
+        assert build.from_make(args, {"E": "0.9", "MAKEFLAGS": flags}) == {"e": "0.9"}
 
 
 def test_study_file(tmp_path):

@@ -70,8 +70,6 @@ def settings_from_make(environ) -> dict[str, str]:
     STUDY file; make's own variables are read apart (make_options)."""
     given = {k: v for k, v in figures.parse_makeflags(environ.get("MAKEFLAGS", "")).items()
              if k not in figures.MAKE_VARIABLES}
-    if environment_overrides(environ):
-        given.update({k: environ[k] for k in figures.environment_settings(environ)})
     study = environ.get("STUDY") or None
     return figures.merged_settings(given, figures.read_study(study) if study else {})
 
@@ -307,19 +305,23 @@ def from_make(args, environ) -> dict[str, str]:
     args.cores = args.cores or environ.get("CORES")
     args.dry_run = args.dry_run or flag("DRY_RUN", environ.get("DRY_RUN"))
     args.oversubscribe = args.oversubscribe or flag("OVERSUBSCRIBE", environ.get("OVERSUBSCRIBE"))
+    if environment_overrides(environ):
+        raise BuildError("make -e hides the settings of make's command line from the build "
+                         "(its MAKEFLAGS holds none of them): run make without -e")
     unread = figures.environment_settings(environ)
-    if unread and not environment_overrides(environ):
+    if unread:
         print("build: not read from the environment: "
               + ", ".join(f"{k}={environ[k]}" for k in unread)
-              + " (settings go on make's command line: make fig6 E=0.9)", file=sys.stderr)
+              + " (settings go on make's command line, e.g. make TARGET "
+              + f"{unread[0]}={environ[unread[0]]})", file=sys.stderr)
     return settings_from_make(environ)
 
 
 def environment_overrides(environ) -> bool:
-    """make -e: the environment overrides the makefile, and make hands its
-    recipes no command-line assignments in MAKEFLAGS (only a reference to
-    them), so the settings are read from the environment."""
-    return "$(MAKEOVERRIDES)" in environ.get("MAKEFLAGS", "")
+    """Whether make runs with -e (the environment overrides the makefile):
+    its one-letter switches are MAKEFLAGS's first word, without a dash."""
+    first = environ.get("MAKEFLAGS", "").split(" ", 1)[0]
+    return bool(first) and first.isalpha() and "e" in first
 
 
 def plan_targets(args, settings: dict[str, str]) -> tuple[list[str], list[str]]:

@@ -32,7 +32,6 @@ setting (NP too: the runs differ) beside it, as figures/T/KEY~VALUE_....png
 from __future__ import annotations
 
 import importlib
-import math
 import shlex
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -176,13 +175,9 @@ def canonical_value(name: str, text: str) -> str:
     out = []
     for w in words:
         try:
-            if "_" in w:            # float() reads 1_0 as 10; the input's check refuses it
-                raise ValueError(w)
-            number = float(w)
-            out.append(schema.format_number(number) if number == number and abs(number)
-                       != float("inf") else w)
+            out.append(schema.format_number(schema.read_number(w)))
         except ValueError:
-            out.append(w)
+            out.append(w)           # the input's own check refuses it, as typed
     return " ".join(out)
 
 
@@ -277,8 +272,6 @@ def parse_makeflags(text: str) -> dict[str, str]:
         words.append(word)
     out = {}
     for w in words:
-        if w.startswith("$("):
-            continue        # make -e leaves its own reference $(MAKEOVERRIDES) here
         name, _, value = w.partition("=")
         out[name] = value
     return out
@@ -286,8 +279,10 @@ def parse_makeflags(text: str) -> dict[str, str]:
 
 def environment_settings(environ) -> list[str]:
     """The make-style setting names (E, SEEDS, ...) set in the environment
-    but not on make's command line: make reads neither them nor a study's
-    from there, so a user who exported one is told so."""
+    but not on make's command line: the build reads its settings from the
+    command line and a study file only, so a user who exported one is told
+    so (make -e, which would have the environment win, is refused:
+    workflow.build)."""
     given = parse_makeflags(environ.get("MAKEFLAGS", ""))
     upper = set(ALIASES) | {k.upper() for n in names() for k in figure(n).settings}
     upper |= {k for k in all_inputs() if k.isupper()}
@@ -334,14 +329,12 @@ def _figure_value(fig: Figure, name: str, text: str):
     kind = (type(default[0]) if default else str) if is_list else type(default)
 
     def convert(word):
-        if kind in (int, float) and ("_" in word or not math.isfinite(float(word))):
-            raise ValueError(word)      # float() reads 1_0 as 10, and 1e400 as inf
         if kind is int:
-            number = float(word)
+            number = schema.read_number(word)
             if not number.is_integer():
                 raise ValueError(word)
             return int(number)
-        return kind(word)
+        return schema.read_number(word) if kind is float else kind(word)
 
     try:
         values = tuple(convert(w) for w in text.split())

@@ -107,7 +107,7 @@ PROBES = (
     Probe("workflow.run decks/hopper.in R -v bed nowhere.data", "deck",
           ("hopper.in", {"bed": "nowhere.data"}), "no such file"),
     Probe("workflow.run decks/hopper.in R", "deck", ("hopper.in", {}),
-          "its default, from the run directory"),
+          "reads bed from a file: give -v bed FILE"),
     Probe("workflow.run decks/settle.in R -v D 0.04", "deck", ("settle.in", {"D": "0.04"}),
           "settle.in refused its input: the largest disk, D (1 + dispersity) = 0.04, does not fit"),
     Probe("workflow.run decks/settle.in runs/hopper/a~7 (a finished hopper run)", "foreign",

@@ -232,15 +232,17 @@ def check_variables(deck: Path, engine: str, variables: dict[str, str]) -> dict[
 
 def check_default_paths(deck: Path, engine: str, variables: dict[str, str],
                         rundir: Path) -> None:
-    """RunError for a file input left at its default that the engine would
-    not find: it reads a default path from its working directory, the run
-    directory (-v bed FILE is checked by check_variables). A default of
-    `none` is no file: the deck reads one only when given it."""
+    """RunError for a file input left at its default: the engine would read
+    it from its working directory, the run directory, which the runner
+    clears of old outputs first and in which no file is checked as -v NAME
+    FILE is (check_variables, check_bed). A default of `none` is no file:
+    the deck reads one only when given it."""
     for name, d in decks.inputs(deck, engine).items():
         if d.annotation == "path" and name not in variables and d.default \
-                and d.default != "none" and not (rundir / d.default).is_file():
-            raise RunError(f"{deck.name} reads {name} = {d.default} (its default, from the run "
-                           f"directory {rundir}): no such file; give -v {name} FILE")
+                and d.default != "none":
+            raise RunError(f"{deck.name} reads {name} from a file: give -v {name} FILE "
+                           f"(its default, {d.default} in the run directory {rundir}, is "
+                           "not checked or kept)")
 
 
 def guard_refusal(deck: Path, engine: str, variables: dict[str, str]) -> str | None:

@@ -149,16 +149,10 @@ class Spec:
             if text not in self.choices:
                 raise bad()
             return text
-        # Python's float() also reads 1_000 and surrounding blanks, which
-        # neither engine reads as a number
-        if "_" in text:
-            raise bad()
         try:
-            number = float(text)
+            number = read_number(text)
         except ValueError:
             raise bad() from None
-        if not math.isfinite(number):
-            raise bad()
         if self.kind in ("int", "seed", "flag"):
             if not number.is_integer():
                 raise bad()
@@ -522,6 +516,16 @@ class Run:
 
     def __str__(self) -> str:
         return f"{self.scene}/{self.name}"
+
+
+def read_number(text: str) -> float:
+    """A finite number as the engines read one; ValueError for anything
+    else, such as what Python's float() reads but they do not (1_000) and
+    what is no finite number (inf, nan, 1e400)."""
+    number = float(text) if "_" not in text else float("nan")
+    if not math.isfinite(number):
+        raise ValueError(text)
+    return number
 
 
 def same_value(value: str | None, default: str | None) -> bool:
