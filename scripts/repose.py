@@ -66,6 +66,12 @@ def draw_angles(ax, rows: list[dict]) -> None:
         shift = {"<": -0.004, ">": 0.004, "o": 0.0}[marker]
         ax.errorbar(mus + shift, mean, yerr=[mean - lo, hi - mean], fmt=marker + "-",
                     color=colour, capsize=3, ms=6, lw=1 if marker != "o" else 1.6, label=label)
+        # a point over fewer beds than its mu_roll has (a jam, a flank too
+        # short to fit) says how many
+        for x, y, r in zip(mus + shift, mean, rows):
+            if r[key]["n"] < len(r["seeds"]) and np.isfinite(y):
+                ax.annotate(f"n = {r[key]['n']}", (x, y), textcoords="offset points",
+                            xytext=(-34, 4), fontsize=7, color=colour)
     for (name, (lo, hi)), c in zip(paper.REPOSE_EXPERIMENTS.items(), ("C2", "C3")):
         ax.axhspan(lo - 0.5, hi + 0.5, color=c, alpha=0.2, label=f"{name}: "
                    + (f"{lo:g}-{hi:g}" if hi > lo else f"{lo:g}") + " deg")
@@ -103,7 +109,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     draw_angles(ax, rows)
     draw_pile(ax_bed, by_mu)
     n = min(len(m) for m in by_mu.values())
-    fig.suptitle(f"Angle of repose of the polydisperse bed, {n} beds per mu_roll, drained "
+    fig.suptitle(f"Angle of repose of the polydisperse bed, {n} beds per mu_roll (a point "
+                 f"over fewer says n), drained "
                  f"through {first.a:g} D with mu = {first.model['mu']:g}", fontsize=11)
     figio.save(fig, stem, {
         "rows": rows, "a_over_D": first.a, "mu": first.model["mu"],
