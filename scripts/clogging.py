@@ -51,8 +51,10 @@ def draw_jams(ax_p, data: dict) -> None:
     ax_p.set_ylabel(f"P(jam before {data['n_limit']} disks are out)")
     ax_p.set_ylim(-0.03, 1.03)
     ax_p.legend()
-    ax_p.set_title(f"{min(min(data['n_seeds']))} or more runs per point "
-                   "(95% Wilson intervals)", fontsize=9)
+    counts = sorted({n for per_model in data["n_seeds"] for n in per_model})
+    runs = (f"{counts[0]} runs per point" if len(counts) == 1
+            else f"{counts[0]}-{counts[-1]} runs per point")
+    ax_p.set_title(f"{runs} (95% Wilson intervals)", fontsize=9)
 
 
 def draw_avalanches(ax_s, data: dict) -> None:
@@ -65,8 +67,11 @@ def draw_avalanches(ax_s, data: dict) -> None:
         ax_s.semilogy(grid, np.exp(-grid / mean), color="0.4",
                       label=f"exponential, mean {mean:.1f} +- {err:.1f}")
         ax_s.legend()
+        cut = sum(not r["jammed_at_end"] for r in data["stir_runs"])
         ax_s.set_title(f"tapped after each jam: a = {data['stir_a_over_D']:g} D, "
-                       f"mu = {data['stir_mu']:g}", fontsize=9)
+                       f"mu = {data['stir_mu']:g}, {len(data['stir_runs'])} runs"
+                       + (f";\n{cut} end flowing: their last avalanche, cut off, is left out"
+                          if cut else ""), fontsize=9)
     ax_s.set_xlabel("avalanche size s [disks]")
     ax_s.set_ylabel("P(size >= s)")
 
