@@ -187,7 +187,8 @@ def plot_collapse(ax, collapse: list[dict], facts: dict) -> None:
     ax.set_title("(d) event-driven hard disks, cooling from kT = 1 for "
                  f"{facts['collapse']['t_run']:g} tau:\nfilled t_c = 0 (x: collapse, at t), "
                  f"open: the TC model at t_c = {t_c0:g}", fontsize=8.5)
-    ax.legend(fontsize=6.5, loc="lower right")
+    # below the panel: inside, it hid a cell's marker
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
 
 
 def plot(stem, points, guards, reference, noise, tolerance, meta, restitution, facts,
