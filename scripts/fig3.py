@@ -58,12 +58,14 @@ def draw_bed(ax_p, ax_a, run, res, name) -> None:
     ax_p.set_title(f"{name} ({100 * res['crystalline_fraction']:.0f}% crystalline): "
                    f"surface profiles;\n{angle}, {res['disks_left']} disks left", fontsize=9)
     ax_p.legend(fontsize=6, loc="upper right")
-    k = int(np.argmax(run.t >= res["active"]["t"]))
+    act = res["active"]
+    # the frame the boundary was read on (a drain that never had that many
+    # out has none: its first frame)
+    k = act["frame"] if act["frame"] is not None else 0
     play = run.traj.types[k] == 1
     speed = np.hypot(*run.traj.vel[k][play].T) / np.sqrt(run.model["g"] * D)
     sc = ax_a.scatter(*run.traj.pos[k][play].T, c=speed, s=8, cmap="magma",
                       vmin=0, vmax=np.percentile(speed, 95))
-    act = res["active"]
     ax_a.plot(act["left"], act["rows"], "c.-", act["right"], act["rows"], "c.-")
     ax_a.figure.colorbar(sc, ax=ax_a, label="speed / sqrt(g D)", shrink=0.8)
     ax_a.set_title(f"{name}, t = {act['t']:.2f}: flowing (> {drain.ACTIVE_SPEED} "

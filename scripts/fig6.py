@@ -131,10 +131,9 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     ax_r = fig.add_subplot(grid[: max(1, len(runs) // 2), 2])
     ax_s = fig.add_subplot(grid[max(1, len(runs) // 2):, 2]) if len(runs) > 1 else None
     for k, (run, row) in enumerate(zip(runs, rows)):
+        row["depth_bins_first_bed"] = hopper.depth_bins(run, row)
         draw_exits(ax_v[k], run, row, f"C{k}", f"a{k + 1}")
     ax_v[-1].set_xlabel("t / tau")
-    for run, row in zip(runs, rows):
-        row["depth_bins_first_bed"] = hopper.depth_bins(run, row)
     draw_depth_and_rate(ax_h, ax_r, runs, rows)
     above = hopper.above_hole_series(min(runs, key=lambda r: abs(r.a - 10)))
     if ax_s is not None:
