@@ -14,7 +14,15 @@ from . import settling, structure, surface
 from .hopper import JAMMED, HopperRun
 
 N_PROFILES = 7
-ACTIVE_SPEED = 0.2   # a disk flows when faster than this many sqrt(g D)
+# a disk flows when faster than ACTIVE_SPEED sqrt(g D). Off the flow the
+# beds are not at rest: with frictionless walls they creep towards the
+# hole (as the paper says of its own), so the threshold lies between that
+# creep and the flow, whose median speeds each reading records
+# (active_boundary_at), and the angle is read again at SPEED_FACTORS
+# multiples of it to show how much the choice moves it
+ACTIVE_SPEED = 0.5
+SLOW_RUN = 3         # slow disks in a row, outward from the hole, that end the flow
+SPEED_FACTORS = (0.6, 1.4)  # the threshold's multiples its sensitivity is read at
 ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
 MIN_DIP_D = 2.0      # a surface dips where it lies this many D below its rims
 
@@ -65,30 +73,60 @@ def extract(run: HopperRun) -> dict:
             "disks_left": int(N - run.out[-1]), "N": N}
 
 
-def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT) -> dict:
-    """The boundary between the flowing disks (faster than ACTIVE_SPEED
+def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT,
+                       speed: float = ACTIVE_SPEED) -> dict:
+    """The boundary between the flowing disks (faster than `speed`
     sqrt(g D)) and the resting ones, in the first frame with `fraction` of
     the disks out (`frame`): its time t [T], the heights of the rows it is
     read at, its x on either side of the hole [L] and each flank's angle
-    from the horizontal [deg] (analysis.surface.active_boundary; nan where
-    a flank has too few rows). A run that never has that many out (a jam)
-    has no such frame: `frame` None and every number nan. The paper reads
-    its fig 5's "sharp boundary between the active regime and the passive
-    regime" as 60 degrees."""
+    from the horizontal [deg] (analysis.surface.active_boundary, walked out
+    from the hole; nan where a flank has too few rows). `resting_speed`
+    and `flowing_speed` [sqrt(g D)]: the median speeds of the rows' disks
+    beyond the boundary and within it, the contrast the threshold splits.
+    A run that never has that many out (a jam) has no such frame: `frame`
+    None and every number nan. The paper reads its fig 5's "sharp boundary
+    between the active regime and the passive regime" as 60 degrees."""
     D, L = run.model["D"], run.scene["L"]
     rows = np.arange(1, 25) * structure.ROW * D
-    reached = np.flatnonzero(run.out >= fraction * run.traj.n_atoms)
-    if not reached.size:
+    k = run.first_frame_out(fraction)
+    if k is None:
         nan = np.full(len(rows), np.nan)
         return {"frame": None, "t": float("nan"), "rows": rows, "left": nan, "right": nan,
-                "angle_left": float("nan"), "angle_right": float("nan")}
-    k = int(reached[0])
+                "angle_left": float("nan"), "angle_right": float("nan"),
+                "resting_speed": float("nan"), "flowing_speed": float("nan")}
     play = run.traj.types[k] == 1
-    speed = ACTIVE_SPEED * np.sqrt(run.model["g"] * D)
+    pos, vel = run.traj.pos[k][play], run.traj.vel[k][play]
+    unit = np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
-        run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L, speed, rows)
+        pos, vel, D, L, 0.5 * L, speed * unit, rows, SLOW_RUN)
+    inside, outside = split_at_boundary(pos, D, 0.5 * L, rows, left, right)
+    v = np.hypot(vel[:, 0], vel[:, 1]) / unit
     return {"frame": k, "t": float(run.t[k]), "rows": rows, "left": left, "right": right,
-            "angle_left": a_left, "angle_right": a_right}
+            "angle_left": a_left, "angle_right": a_right,
+            "resting_speed": median(v[outside]), "flowing_speed": median(v[inside])}
+
+
+def split_at_boundary(pos: np.ndarray, D: float, centre: float, rows: np.ndarray,
+                      left: np.ndarray, right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Masks of the disks within one D band of `rows` [L] that lie between
+    a row's boundary on their side of `centre` and the centre (left, right
+    [L], inclusive), and of those beyond it; a side without a boundary
+    (nan) lies all beyond."""
+    x = pos[:, 0]
+    inside = np.zeros(len(pos), bool)
+    outside = np.zeros(len(pos), bool)
+    for y, lo, hi in zip(rows, left, right):
+        band = np.abs(pos[:, 1] - y) < 0.5 * D
+        # a comparison with nan is False: a side without a boundary has no inside
+        within = np.where(x < centre, x >= lo, x <= hi)
+        inside |= band & within
+        outside |= band & ~within
+    return inside, outside
+
+
+def median(v: np.ndarray) -> float:
+    """The median of v; nan when v is empty."""
+    return float(np.median(v)) if len(v) else float("nan")
 
 
 def flank_mean(left: float, right: float) -> float:

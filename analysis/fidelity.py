@@ -44,13 +44,15 @@ def hopper_numbers(d: Path) -> dict:
     if a == 10:
         # fig 5's discharge, where the paper reads its flowing/resting boundary
         out["boundary_angle_deg"] = (drain.boundary_angle(drain.active_boundary_at(run)), None)
-        state = run.above_hole()
-        nc = structure.close_packing_density(run.model["D"])
-        k = int(np.argmax(run.out / run.traj.n_atoms >= 1.0 / 3.0))
-        temp = state[k]["T"]
-        out["density_third_out_10"] = (state[k]["density"] / nc, None)
-        out["alpha_above_hole_10"] = (run.model["g"] * run.model["D"] / temp
-                                      if temp > 0 else float("nan"), None)
+        k = run.first_frame_out(1.0 / 3.0)
+        if k is None:   # never a third out: neither number is measured
+            out["density_third_out_10"] = out["alpha_above_hole_10"] = (float("nan"), None)
+        else:
+            state = run.above_hole()[k]
+            nc = structure.close_packing_density(run.model["D"])
+            out["density_third_out_10"] = (state["density"] / nc, None)
+            out["alpha_above_hole_10"] = (run.model["g"] * run.model["D"] / state["T"]
+                                          if state["T"] > 0 else float("nan"), None)
     return out
 
 

@@ -261,6 +261,12 @@ class HopperRun:
     def a(self) -> float:
         return self.scene["a"]
 
+    def first_frame_out(self, fraction: float) -> int | None:
+        """The first frame with at least `fraction` of the disks out; None
+        when no frame has (a jam, or a run cut short)."""
+        reached = np.flatnonzero(self.out >= fraction * self.traj.n_atoms)
+        return int(reached[0]) if reached.size else None
+
     @cached_property
     def fill_heights(self) -> np.ndarray:
         """(F,) mean free-surface height of every frame [L], computed once

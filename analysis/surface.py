@@ -147,29 +147,56 @@ def find_dip(x: np.ndarray, h: np.ndarray, lo: float = 0.2, hi: float = 0.8,
                flank(x[k:], h[k:], right_rim))
 
 
-def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
-                    centre: float, speed: float, rows: np.ndarray):
-    """Where the flowing region meets the resting one, on each side.
+def boundary_angle(x: np.ndarray, y: np.ndarray) -> float:
+    """Angle from the horizontal [deg] of a boundary read as an x [L] at
+    each of the heights y [L]: the Theil-Sen line of x against y (the
+    median of the slopes between pairs of points). x is what each height
+    measures, so it is fitted against y, not y against x: a least-squares
+    line of y against x flattens a steep boundary whose x scatters, and a
+    row whose edge jumps (to a wall, or along the surface's flowing layer)
+    would tilt it. nan with fewer than 3 points; 90 for a vertical one."""
+    if len(x) < 3 or np.ptp(y) == 0:
+        return float("nan")
+    from scipy.stats import theilslopes
+    dx_dy = theilslopes(x, y)[0]
+    return float(np.degrees(np.arctan2(1.0, abs(dx_dy))))
 
-    For each height in `rows` [L], the outermost disk on each side of
-    `centre` (within a band of one D) that moves faster than `speed`.
-    Returns (left x, right x) per row (nan where no disk moves) and the
-    angle [deg] of the line fitted through each side's boundary points.
+
+def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
+                    centre: float, speed: float, rows: np.ndarray, slow_run: int = 3):
+    """Where the flowing region around `centre` meets the resting one, on
+    each side.
+
+    For each height in `rows` [L], the disks within a band of one D are
+    walked outward from `centre` on each side; the flowing region ends at
+    the last disk faster than `speed` [L/T] before the first `slow_run`
+    slower ones in a row. A lone slow disk inside the flow, or a lone fast
+    one among the resting disks (a rattler by a wall), does not move the
+    boundary. Returns (left x, right x) per row [L] (nan where the disks
+    nearest the centre already rest, or there are none) and each side's
+    angle [deg] (boundary_angle of its points off the walls).
     """
-    moving = np.hypot(vel[:, 0], vel[:, 1]) > speed
+    fast = np.hypot(vel[:, 0], vel[:, 1]) > speed
     left = np.full(len(rows), np.nan)
     right = np.full(len(rows), np.nan)
     for i, y in enumerate(rows):
-        band = moving & (np.abs(pos[:, 1] - y) < 0.5 * D)
-        xs = pos[band, 0]
-        if np.any(xs < centre):
-            left[i] = xs[xs < centre].min()
-        if np.any(xs > centre):
-            right[i] = xs[xs > centre].max()
+        band = np.abs(pos[:, 1] - y) < 0.5 * D
+        for edge, sign in ((left, -1.0), (right, 1.0)):
+            side = band & (sign * (pos[:, 0] - centre) > 0)
+            order = np.argsort(sign * (pos[side, 0] - centre))
+            xs, moving = pos[side, 0][order], fast[side][order]
+            # the length of the run of slow disks each disk ends, outward
+            slow = np.zeros(len(xs), int)
+            for j in range(len(xs)):
+                slow[j] = 0 if moving[j] else (slow[j - 1] + 1 if j else 1)
+            stop = np.flatnonzero(slow >= slow_run)
+            inside = np.flatnonzero(moving[: stop[0]] if stop.size else moving)
+            if inside.size:
+                edge[i] = xs[inside[-1]]
     angles = []
     for side in (left, right):
         ok = np.isfinite(side) & (side > D) & (side < width - D)  # off the walls
-        angles.append(flank_angle(side[ok], rows[ok]))
+        angles.append(boundary_angle(side[ok], rows[ok]))
     return left, right, angles[0], angles[1]
 
 

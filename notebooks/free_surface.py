@@ -31,7 +31,7 @@ matplotlib.use(os.environ.get("MPLBACKEND", "Agg"))
 import matplotlib.pyplot as plt
 
 from workflow import figures
-from analysis import hopper, structure, surface
+from analysis import drain, hopper, surface
 
 REPO = Path.cwd() if (Path.cwd() / "analysis").is_dir() else Path.cwd().parent
 # the runs of the default build (make docs passes its RUNS)
@@ -67,18 +67,20 @@ plt.legend(fontsize=7);
 
 # %% [markdown]
 # ## Flowing and resting regions
-# A disk flows when it moves faster than 0.2 sqrt(g D); on each side the
-# outermost flowing disk of each row marks the boundary.
+# When analysis.drain.ACTIVE_AT of the disks are out, each row of disks
+# is walked out from the hole: the flow ends at the last disk faster than
+# drain.ACTIVE_SPEED sqrt(g D) before drain.SLOW_RUN slower ones in a row.
+# Each side's angle is that of the line of the boundary's x against height.
 
 # %%
-k = int(np.argmax(run.out >= 0.3 * run.traj.n_atoms))
+active = drain.active_boundary_at(run)
+k = active["frame"]
 play = run.traj.types[k] == 1
-rows = np.arange(1, 25) * structure.ROW * D
-left, right, a_left, a_right = surface.active_boundary(
-    run.traj.pos[k][play], run.traj.vel[k][play], D, L, 0.5 * L,
-    0.2 * np.sqrt(g * D), rows)
-print(f"t = {run.t[k]:.2f}: boundary at {a_left:.0f} (left) and {a_right:.0f} (right) deg")
+print(f"t = {active['t']:.2f}: boundary at {active['angle_left']:.0f} (left) and "
+      f"{active['angle_right']:.0f} (right) deg; median speeds "
+      f"{active['resting_speed']:.2f} beyond it, {active['flowing_speed']:.2f} within, "
+      f"in sqrt(g D)")
 speed = np.hypot(*run.traj.vel[k][play].T)
 plt.scatter(*run.traj.pos[k][play].T, c=speed, s=6, cmap="magma")
-plt.plot(left, rows, "c.-", right, rows, "c.-")
+plt.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")
 plt.gca().set_aspect("equal");

@@ -92,7 +92,7 @@ def summary(runs, names, results, facts) -> dict:
                  for n, r in zip(names, results)],
         "engines": figio.engines([r.record for r in runs]),
         "parameters": runs[0].model, "a_over_D": runs[0].a,
-        "active_speed_over_sqrt_gD": drain.ACTIVE_SPEED,
+        "active_speed_over_sqrt_gD": drain.ACTIVE_SPEED, "slow_run": drain.SLOW_RUN,
         "experiments_repose_deg": paper.REPOSE_EXPERIMENTS,
         "paper_boundary_deg": paper.BOUNDARY_DEG, "dispersity": facts["dispersity"],
     }

@@ -9,7 +9,7 @@ bands bend. Two snapshots (about 15% and 45% of the disks out) of the first
 bed, and the speed of every disk when 30% are out (analysis.drain's
 ACTIVE_AT) with the boundary between the flowing and the resting disks,
 whose angle the paper reads as 60 degrees: read on every bed, its mean and
-95% interval over them. Also writes FIGURES/fig5.gif, an animation of the
+95% interval over them, and again at other thresholds (drain.SPEED_FACTORS). Also writes FIGURES/fig5.gif, an animation of the
 first bed's discharge.
 """
 from __future__ import annotations
@@ -60,7 +60,8 @@ def draw_boundary(ax, fig, run, active: dict, angles: dict, per_bed: list) -> No
     speed = np.hypot(*run.traj.vel[k][play].T) / np.sqrt(run.model["g"] * D)
     coll = disks(ax, run.traj.pos[k][play], D, speed, "magma",
                  (0, np.percentile(speed, 98)))
-    fig.colorbar(coll, ax=ax, label="speed / sqrt(g D)", shrink=0.7)
+    bar = fig.colorbar(coll, ax=ax, label="speed / sqrt(g D)", shrink=0.7)
+    bar.ax.axhline(drain.ACTIVE_SPEED, color="c", lw=2)  # the flowing threshold
     ax.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")
     lo, hi = angles["interval"]
     n, beds = angles["n"], len(per_bed)
@@ -77,10 +78,18 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     run = loaded[0]
     D, N = run.model["D"], run.traj.n_atoms
     band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
-    frames = [int(np.argmax(run.out >= f * N)) for f in FRACTIONS_OUT]
+    # a bed that never has that many out shows its last frame (the title says how many are)
+    last = run.traj.n_frames - 1
+    frames = [k if (k := run.first_frame_out(f)) is not None else last for f in FRACTIONS_OUT]
     active = [drain.active_boundary_at(r) for r in loaded]
     per_bed = [drain.boundary_angle(a) for a in active]
     angles = results.mean_interval(per_bed)
+    # the threshold's sensitivity: the same reading at its multiples
+    by_speed = [{"active_speed_over_sqrt_gD": f * drain.ACTIVE_SPEED,
+                 "angle_deg": results.mean_interval(
+                     [drain.boundary_angle(drain.active_boundary_at(r, speed=f * drain.ACTIVE_SPEED))
+                      for r in loaded])}
+                for f in drain.SPEED_FACTORS]
 
     fig, axes = plt.subplots(1, 3, figsize=(14, 5.2), layout="constrained")
     for ax, k, letter in zip(axes[:2], frames, "ab"):
@@ -98,10 +107,13 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         "band_rows": BAND_ROWS, "engines": figio.engines([r.record for r in loaded]),
         "parameters": run.model,
         "boundary": {"fraction_out": drain.ACTIVE_AT, "active_speed_over_sqrt_gD":
-                     drain.ACTIVE_SPEED, "paper_deg": paper.BOUNDARY_DEG,
+                     drain.ACTIVE_SPEED, "slow_run": drain.SLOW_RUN, "paper_deg": paper.BOUNDARY_DEG,
                      "t": [a["t"] for a in active],
                      "flanks_deg": [[a["angle_left"], a["angle_right"]] for a in active],
-                     "angle_deg_seeds": per_bed, "angle_deg": angles},
+                     "angle_deg_seeds": per_bed, "angle_deg": angles,
+                     "resting_speed_median": [a["resting_speed"] for a in active],
+                     "flowing_speed_median": [a["flowing_speed"] for a in active],
+                     "angle_deg_at_other_speeds": by_speed},
         "animation": f"{Path(stem).name}.gif",
     })
     plt.close(fig)
@@ -110,7 +122,8 @@ def main(stem: str, runs: dict, facts: dict) -> None:
 
 def animate(run, band, path: Path, max_frames: int = 80, fps: int = 10, dpi: int = 70) -> None:
     """The discharge as a GIF of up to max_frames frames, to 95% out."""
-    last = int(np.argmax(run.out >= 0.95 * run.traj.n_atoms)) or run.traj.n_frames - 1
+    last = run.first_frame_out(0.95)
+    last = run.traj.n_frames - 1 if last is None else last
     ks = np.unique(np.linspace(0, last, min(max_frames, last + 1)).astype(int))
     fig, ax = plt.subplots(figsize=(4.5, 4.2), layout="constrained", dpi=dpi)
     D = run.model["D"]

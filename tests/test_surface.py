@@ -67,12 +67,33 @@ def test_no_disks_is_an_error():
         surface.free_surface(np.empty((0, 2)), D, W, H)
 
 
+def wedge_bed(angle=60.0):
+    """A lattice bed whose disks inside a V of `angle` above x = 0.5 move
+    down at 1 L/T, the others rest; and the mask of the moving ones."""
+    pos = lattice_below(lambda x: 0.5)
+    inside = pos[:, 1] > np.tan(np.radians(angle)) * (np.abs(pos[:, 0] - 0.5) - 0.1)
+    return pos, np.where(inside[:, None], [0.0, -1.0], [0.0, 0.0]), inside
+
+
+@pytest.mark.parametrize("angle", [45.0, 60.0, 80.0])
+def test_boundary_angle_of_a_scattered_line_with_a_stray_row(angle):
+    """A boundary read at 20 heights, its x scattered by up to a disk and
+    one row's edge gone to the wall: the angle within 3 degrees. A
+    least-squares line of height against x (the surface's flank fit)
+    flattens the steep ones."""
+    rng = np.random.default_rng(3)
+    y = np.arange(1, 21) * structure.ROW * D
+    x = 0.4 - y / np.tan(np.radians(angle)) + rng.uniform(-D, D, len(y))
+    x[15] = 1.5 * D
+    assert surface.boundary_angle(x, y) == pytest.approx(angle, abs=3.0)
+    if angle >= 80:
+        assert surface.flank_angle(x, y) < angle - 20
+    assert surface.boundary_angle(0.3 + 0 * y, y) == 90.0
+
+
 def test_active_boundary_of_a_known_wedge():
     """Disks inside a 60 degree V above x = 0.5 move, the others rest."""
-    pos = lattice_below(lambda x: 0.5)
-    slope = np.tan(np.radians(60.0))
-    inside = pos[:, 1] > slope * (np.abs(pos[:, 0] - 0.5) - 0.1)
-    vel = np.where(inside[:, None], [0.0, -1.0], [0.0, 0.0])
+    pos, vel, _ = wedge_bed()
     rows = np.arange(2, 12) * structure.ROW * D
     left, right, a_left, a_right = surface.active_boundary(
         pos, vel, D, W, 0.5, 0.1, rows)
@@ -80,11 +101,37 @@ def test_active_boundary_of_a_known_wedge():
     assert a_right == pytest.approx(60.0, abs=3.0)
 
 
+def test_active_boundary_ignores_lone_movers_and_lone_resting_disks():
+    """The boundary is the edge of the flow around the hole, walked out from
+    it: fast rattlers among the resting disks by the walls (a third of the
+    disks within 5 D of a wall) and lone slow disks in the flow above the
+    hole (a fifth) do not move it off the V's edge by more than a disk.
+    The outermost fast disk of each row would put it at the walls."""
+    pos, vel, inside = wedge_bed()
+    rng = np.random.default_rng(7)
+    by_wall = np.minimum(pos[:, 0], W - pos[:, 0]) < 5 * D
+    vel[by_wall & (rng.random(len(pos)) < 1 / 3)] = [0.0, 1.0]
+    core = inside & (np.abs(pos[:, 0] - 0.5) < 0.1)
+    vel[core & (rng.random(len(pos)) < 1 / 5)] = [0.0, 0.0]
+    rows = np.arange(2, 12) * structure.ROW * D
+    edge = 0.1 + rows / np.tan(np.radians(60.0))  # the V's half width at each row
+    left, right, a_left, a_right = surface.active_boundary(
+        pos, vel, D, W, 0.5, 0.1, rows)
+    assert np.all(np.abs(0.5 - left - edge) < D), 0.5 - left - edge
+    assert np.all(np.abs(right - 0.5 - edge) < D), right - 0.5 - edge
+    assert a_left == pytest.approx(60.0, abs=3.0)
+    assert a_right == pytest.approx(60.0, abs=3.0)
+    # if one fast disk made the flow, its edge would be at the walls
+    left, right, _, _ = surface.active_boundary(pos, vel, D, W, 0.5, 0.1, rows,
+                                                slow_run=len(pos))
+    assert np.median(left) < 5 * D and np.median(right) > W - 5 * D
+
+
 def test_real_discharge(shared_scene):
     """A 8 D hole with friction mu = 0.5 (the fig3 run, shortened): the dip's
     bottom descends, and the flowing region meets the resting lattice along
-    lines near the lattice's 60 degrees (measured 64-65 at the contact
-    model's stiffer default; in fig3 at the hopper's setting 50 and 62; band
+    lines near the lattice's 60 degrees (measured 64 and 67 at the contact
+    model's stiffer default; in fig3 at the hopper's setting 58 and 57; band
     50-75)."""
     from analysis import drain, hopper
 
