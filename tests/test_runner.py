@@ -86,7 +86,32 @@ def test_failing_deck_shows_engine_error(tmp_path, engine, np_ranks):
         capture_output=True, text=True, timeout=120)
     assert result.returncode != 0
     assert "ERROR: Unknown command: no_such_command" in result.stderr
+    assert "32-bit count" not in result.stderr
     assert not (tmp_path / "r" / "done.json").exists()
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("engine", ENGINES)
+def test_a_step_count_too_large_for_the_engine_is_explained(tmp_path, engine):
+    """A run length derived from a time step too short for the engine's
+    32-bit count (LAMMPS names the input line, LIGGGHTS only the run): the
+    failure says which inputs shorten the contact model's dt, and prints
+    it. An unrelated engine error gets no such hint (above)."""
+    deck = tmp_path / "overflow.in"
+    deck.write_text(f"include {REPO}/decks/{engine}/setup.in\n"
+                    "region box block 0 1 0 1 -0.5 0.5\n"
+                    "create_box 2 box\n"
+                    "variable dt equal 1.0e-13\n"
+                    'print "CONTACT MODEL: e 0.95 dt ${dt} dt_over_tc 0.05"\n'
+                    "variable steps equal 1.0/${dt}\n"
+                    "run ${steps}\n")
+    result = subprocess.run(
+        RUN_PY + [str(deck), str(tmp_path / "r"), "--engine", engine, "--quiet"],
+        capture_output=True, text=True, timeout=120)
+    assert result.returncode != 0
+    assert "Invalid run command N value" in result.stderr
+    assert "outgrew the engine's 32-bit count" in result.stderr
+    assert "dt = 1e-13" in result.stderr and "vmax" in result.stderr
 
 
 LONG_DECK = """# a run that lasts until it is killed

@@ -80,6 +80,13 @@ OPENMPI_MPIRUN = "/usr/bin/mpirun.openmpi"
 LIGGGHTS = "/usr/bin/liggghts"
 
 ERROR_LINE = re.compile(r"(ERROR|GUARD FAILED)")
+# the input line an engine names beside its error (LAMMPS, LIGGGHTS)
+CONTEXT_LINE = re.compile(r"^Last input line:")
+# an integer a deck derived that outgrew the engine's 32-bit count: LAMMPS
+# names the input line (a variable in it), LIGGGHTS only a run's length
+INT_OVERFLOW = re.compile(r"(out of range|Expected integer)")
+RUN_LENGTH_INVALID = re.compile(r"Invalid run command N value")
+DT_IN_MODEL = re.compile(r"^CONTACT MODEL:.*\bdt (\S+)")
 GUARD_LINE = re.compile(r"GUARD FAILED:\s*(.*)")
 # lines worth showing as they come: the decks' tagged summaries, warnings
 TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
@@ -590,6 +597,7 @@ class Outcome:
     refused: str | None = None
     breach: str | None = None
     peaks: dict | None = None       # overlap_peaks of its run directory
+    dt: str | None = None           # the time step its CONTACT MODEL line printed
 
     def failure(self, deck: Path, engine: str, rundir: Path) -> str | None:
         """The failure's one-paragraph description, or None."""
@@ -600,7 +608,26 @@ class Outcome:
             return self.breach
         shown = "\n  ".join(self.errors) or ("(the engine printed no error line; "
                                               f"see {rundir / SCREEN})")
-        return f"{engine} failed in {rundir} ({exit_status(self.status)}):\n  {shown}"
+        hint = overflow_hint(self.errors, self.dt)
+        return (f"{engine} failed in {rundir} ({exit_status(self.status)}):\n  {shown}"
+                + (f"\n{hint}" if hint else ""))
+
+
+def overflow_hint(errors: list[str], dt: str | None) -> str | None:
+    """Why an engine refused an integer the deck derived from a number of
+    steps (a dump's or a check's interval: steps = time / dt), in the
+    inputs' terms; None for other errors. errors: the engine's error lines
+    and the input line it named; dt: the contact model's time step."""
+    text = "\n".join(errors)
+    derived = any(CONTEXT_LINE.match(line) and "${" in line for line in errors)
+    if not ((INT_OVERFLOW.search(text) and derived) or RUN_LENGTH_INVALID.search(text)):
+        return None
+    step = f"dt = {dt}" if dt else "dt"
+    return ("  a number of steps the deck derived outgrew the engine's 32-bit count: the "
+            f"contact model's time step ({step}, CONTACT MODEL line of {SCREEN}) is that "
+            "short. It shrinks with overlap_tol D / vmax, and vmax grows with a scene's "
+            "speeds (sqrt(kT / m) for a gas): give the scene a larger D or overlap_tol, "
+            "or a smaller vmax or kT / m")
 
 
 def exit_status(status: int) -> str:
@@ -668,8 +695,10 @@ def _follow(proc, screen, rundir: Path, echo) -> Outcome:
                 out.grid = [int(n) for n in match.groups()]
             if out.version is None and (match := VERSION_LINE.match(line)):
                 out.version = f"{match.group(1)} {match.group(2)}"
-            if ERROR_LINE.search(line) and len(out.errors) < 20:
+            if (ERROR_LINE.search(line) or CONTEXT_LINE.match(line)) and len(out.errors) < 20:
                 out.errors.append(line.rstrip())
+            if match := DT_IN_MODEL.match(line):
+                out.dt = match.group(1)
             if echo and (TAGGED_LINE.match(line) or ERROR_LINE.search(line)
                          or (THERMO_LINE.match(line) and time.time()
                              - last_progress > PROGRESS_SECONDS)):
