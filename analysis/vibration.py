@@ -17,6 +17,9 @@ from .settling import read_columns, read_named_columns
 from .structure import close_packing_density
 
 RECORD_COLUMNS = ("t", "floor_y", "floor_vy", "ke", "com", "contacts", "n_below")
+# a bed whose free surface comes within this many D of its lid has its
+# expansion bounded by the box as much as by its own dynamics
+LID_REACH_D = 2.0
 
 
 def read_record(path: str | Path) -> dict[str, np.ndarray]:
@@ -40,6 +43,14 @@ def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
     if dense.mean() < 0.5:
         return float("nan")
     return float(inner[dense].mean())
+
+
+def reaches_lid(heights: np.ndarray, floor_y: np.ndarray, H: float, D: float) -> bool:
+    """Whether a bed's free surface (bed_height above the floor at
+    floor_y, [L]; nan where it has none) ever comes within LID_REACH_D
+    diameters of its lid at height H [L]."""
+    top = np.asarray(heights) + np.asarray(floor_y)
+    return bool(np.any(top[np.isfinite(top)] > H - LID_REACH_D * D))
 
 
 def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:
