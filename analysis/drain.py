@@ -10,19 +10,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import settling, structure, surface
+from . import hopper, settling, structure, surface
 from .hopper import JAMMED, HopperRun
 
 N_PROFILES = 7
-# a disk flows when faster than ACTIVE_SPEED sqrt(g D). Off the flow the
-# beds are not at rest: with frictionless walls they creep towards the
-# hole (as the paper says of its own), so the threshold lies between that
-# creep and the flow, whose median speeds each reading records
-# (active_boundary_at), and the angle is read again at SPEED_FACTORS
-# multiples of it to show how much the choice moves it
+# a disk flows when faster than ACTIVE_SPEED sqrt(g D). The speeds fall off
+# smoothly from the hole outward, with no gap between a flowing and a
+# resting group, so the threshold is a choice: the angle is read again at
+# SPEED_FACTORS multiples of it and at other SLOW_RUNS to show how much the
+# choice moves it. 0.2 lies within the speeds by the frictionless walls of
+# fig 5's beds (wall_speed), where lone fast disks then carry the walk on
 ACTIVE_SPEED = 0.5
 SLOW_RUN = 3         # slow disks in a row, outward from the hole, that end the flow
-SPEED_FACTORS = (0.6, 1.4)  # the threshold's multiples its sensitivity is read at
+SPEED_FACTORS = (0.4, 0.6, 1.4, 2.0)
+SLOW_RUNS = (1, 5)
+WALL_BAND_D = 3.0    # the disks this many D from a side wall, whose speed wall_speed is
 ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
 MIN_DIP_D = 2.0      # a surface dips where it lies this many D below its rims
 
@@ -74,59 +76,38 @@ def extract(run: HopperRun) -> dict:
 
 
 def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT,
-                       speed: float = ACTIVE_SPEED) -> dict:
+                       speed: float = ACTIVE_SPEED, slow_run: int = SLOW_RUN) -> dict:
     """The boundary between the flowing disks (faster than `speed`
     sqrt(g D)) and the resting ones, in the first frame with `fraction` of
     the disks out (`frame`): its time t [T], the heights of the rows it is
     read at, its x on either side of the hole [L] and each flank's angle
     from the horizontal [deg] (analysis.surface.active_boundary, walked out
-    from the hole; nan where a flank has too few rows). `resting_speed`
-    and `flowing_speed` [sqrt(g D)]: the median speeds of the rows' disks
-    beyond the boundary and within it, the contrast the threshold splits.
-    A run that never has that many out (a jam) has no such frame: `frame`
-    None and every number nan. The paper reads its fig 5's "sharp boundary
+    from the hole, ended by `slow_run` slow disks; nan where a flank has
+    too few rows). `wall_speed` [sqrt(g D)]: the median speed of the rows'
+    disks within WALL_BAND_D diameters of a side wall, how far from rest
+    the bed is where no flow reaches, read without the threshold. A run
+    that never has that many out (a jam) has no such frame: `frame` None
+    and every number nan. The paper reads its fig 5's "sharp boundary
     between the active regime and the passive regime" as 60 degrees."""
     D, L = run.model["D"], run.scene["L"]
     rows = np.arange(1, 25) * structure.ROW * D
-    k = run.first_frame_out(fraction)
+    k = hopper.first_frame_out(run.out, run.traj.n_atoms, fraction)
     if k is None:
         nan = np.full(len(rows), np.nan)
         return {"frame": None, "t": float("nan"), "rows": rows, "left": nan, "right": nan,
                 "angle_left": float("nan"), "angle_right": float("nan"),
-                "resting_speed": float("nan"), "flowing_speed": float("nan")}
+                "wall_speed": float("nan")}
     play = run.traj.types[k] == 1
     pos, vel = run.traj.pos[k][play], run.traj.vel[k][play]
     unit = np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
-        pos, vel, D, L, 0.5 * L, speed * unit, rows, SLOW_RUN)
-    inside, outside = split_at_boundary(pos, D, 0.5 * L, rows, left, right)
-    v = np.hypot(vel[:, 0], vel[:, 1]) / unit
+        pos, vel, D, L, 0.5 * L, speed * unit, rows, slow_run)
+    by_wall = (surface.nearest_rows(pos[:, 1], rows, D) >= 0) & (
+        np.minimum(pos[:, 0], L - pos[:, 0]) < WALL_BAND_D * D)
+    v = np.hypot(vel[by_wall, 0], vel[by_wall, 1]) / unit
     return {"frame": k, "t": float(run.t[k]), "rows": rows, "left": left, "right": right,
             "angle_left": a_left, "angle_right": a_right,
-            "resting_speed": median(v[outside]), "flowing_speed": median(v[inside])}
-
-
-def split_at_boundary(pos: np.ndarray, D: float, centre: float, rows: np.ndarray,
-                      left: np.ndarray, right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Masks of the disks within one D band of `rows` [L] that lie between
-    a row's boundary on their side of `centre` and the centre (left, right
-    [L], inclusive), and of those beyond it; a side without a boundary
-    (nan) lies all beyond."""
-    x = pos[:, 0]
-    inside = np.zeros(len(pos), bool)
-    outside = np.zeros(len(pos), bool)
-    for y, lo, hi in zip(rows, left, right):
-        band = np.abs(pos[:, 1] - y) < 0.5 * D
-        # a comparison with nan is False: a side without a boundary has no inside
-        within = np.where(x < centre, x >= lo, x <= hi)
-        inside |= band & within
-        outside |= band & ~within
-    return inside, outside
-
-
-def median(v: np.ndarray) -> float:
-    """The median of v; nan when v is empty."""
-    return float(np.median(v)) if len(v) else float("nan")
+            "wall_speed": float(np.median(v)) if len(v) else float("nan")}
 
 
 def flank_mean(left: float, right: float) -> float:

@@ -44,7 +44,7 @@ def hopper_numbers(d: Path) -> dict:
     if a == 10:
         # fig 5's discharge, where the paper reads its flowing/resting boundary
         out["boundary_angle_deg"] = (drain.boundary_angle(drain.active_boundary_at(run)), None)
-        k = run.first_frame_out(1.0 / 3.0)
+        k = hopper.first_frame_out(run.out, run.traj.n_atoms, 1.0 / 3.0)
         if k is None:   # never a third out: neither number is measured
             out["density_third_out_10"] = out["alpha_above_hole_10"] = (float("nan"), None)
         else:

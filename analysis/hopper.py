@@ -241,6 +241,14 @@ def depth_slope(v: np.ndarray, h: np.ndarray) -> tuple[float, float]:
     return float(coef[0]), float(np.sqrt(cov[0, 0]))
 
 
+def first_frame_out(out: np.ndarray, n_atoms: int, fraction: float) -> int | None:
+    """The first frame with at least `fraction` of the n_atoms disks out
+    (out: the disks out at each frame); None when no frame has (a jam, or
+    a run cut short)."""
+    reached = np.flatnonzero(np.asarray(out) >= fraction * n_atoms)
+    return int(reached[0]) if reached.size else None
+
+
 @dataclass(frozen=True)
 class HopperRun:
     """A finished hopper run: its directory, record, model and scene
@@ -261,11 +269,6 @@ class HopperRun:
     def a(self) -> float:
         return self.scene["a"]
 
-    def first_frame_out(self, fraction: float) -> int | None:
-        """The first frame with at least `fraction` of the disks out; None
-        when no frame has (a jam, or a run cut short)."""
-        reached = np.flatnonzero(self.out >= fraction * self.traj.n_atoms)
-        return int(reached[0]) if reached.size else None
 
     @cached_property
     def fill_heights(self) -> np.ndarray:

@@ -147,19 +147,31 @@ def find_dip(x: np.ndarray, h: np.ndarray, lo: float = 0.2, hi: float = 0.8,
                flank(x[k:], h[k:], right_rim))
 
 
-def boundary_angle(x: np.ndarray, y: np.ndarray) -> float:
-    """Angle from the horizontal [deg] of a boundary read as an x [L] at
-    each of the heights y [L]: the Theil-Sen line of x against y (the
-    median of the slopes between pairs of points). x is what each height
-    measures, so it is fitted against y, not y against x: a least-squares
-    line of y against x flattens a steep boundary whose x scatters, and a
-    row whose edge jumps (to a wall, or along the surface's flowing layer)
-    would tilt it. nan with fewer than 3 points; 90 for a vertical one."""
+def theil_sen_angle(x: np.ndarray, y: np.ndarray, outward: float) -> float:
+    """Angle [deg] of a boundary read as an x [L] at each of the heights y
+    [L], from the horizontal on its `outward` side (-1: it bounds a region
+    to its right, as the left flank of a flow does; +1: to its left): the
+    Theil-Sen line of x against y (the median of the slopes between pairs
+    of points). x is what each height measures, so it is fitted against y,
+    not y against x: a least-squares line of y against x flattens a steep
+    boundary whose x scatters, and a row whose edge jumps (to a wall, or
+    along the surface's flowing layer) would tilt it. 90 for a vertical
+    boundary, above 90 for one that leans inward, over the region it
+    bounds; nan with fewer than 3 points."""
     if len(x) < 3 or np.ptp(y) == 0:
         return float("nan")
     from scipy.stats import theilslopes
     dx_dy = theilslopes(x, y)[0]
-    return float(np.degrees(np.arctan2(1.0, abs(dx_dy))))
+    return float(np.degrees(np.arctan2(1.0, outward * dx_dy)))
+
+
+def nearest_rows(y: np.ndarray, rows: np.ndarray, D: float) -> np.ndarray:
+    """Index of the row of `rows` [L] nearest each height y [L], -1 where
+    none lies within D/2: each disk belongs to one row at most, where bands
+    of one D around rows 0.87 D apart would overlap."""
+    gap = np.abs(np.asarray(y)[:, None] - np.asarray(rows)[None, :])
+    idx = np.argmin(gap, axis=1)
+    return np.where(gap[np.arange(len(idx)), idx] < 0.5 * D, idx, -1)
 
 
 def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
@@ -167,22 +179,25 @@ def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
     """Where the flowing region around `centre` meets the resting one, on
     each side.
 
-    For each height in `rows` [L], the disks within a band of one D are
-    walked outward from `centre` on each side; the flowing region ends at
-    the last disk faster than `speed` [L/T] before the first `slow_run`
-    slower ones in a row. A lone slow disk inside the flow, or a lone fast
-    one among the resting disks (a rattler by a wall), does not move the
-    boundary. Returns (left x, right x) per row [L] (nan where the disks
-    nearest the centre already rest, or there are none) and each side's
-    angle [deg] (boundary_angle of its points off the walls).
+    Each disk belongs to its nearest of the heights `rows` [L] (within
+    D/2); each row's disks are walked outward from `centre`
+    on each side (a disk at the centre is on the right); the flowing
+    region ends at the last disk faster than `speed` [L/T] before the
+    first `slow_run` slower ones in a row. A lone slow disk inside the
+    flow, or a lone fast one among the resting disks (a rattler by a
+    wall), does not move the boundary. Returns (left x, right x) per row
+    [L] (nan where the disks nearest the centre already rest, or there are
+    none) and each side's angle [deg] (theil_sen_angle of its points off
+    the walls).
     """
     fast = np.hypot(vel[:, 0], vel[:, 1]) > speed
+    row_of = nearest_rows(pos[:, 1], rows, D)
+    right_side = pos[:, 0] >= centre
     left = np.full(len(rows), np.nan)
     right = np.full(len(rows), np.nan)
-    for i, y in enumerate(rows):
-        band = np.abs(pos[:, 1] - y) < 0.5 * D
-        for edge, sign in ((left, -1.0), (right, 1.0)):
-            side = band & (sign * (pos[:, 0] - centre) > 0)
+    for i in range(len(rows)):
+        band = row_of == i
+        for edge, sign, side in ((left, -1.0, band & ~right_side), (right, 1.0, band & right_side)):
             order = np.argsort(sign * (pos[side, 0] - centre))
             xs, moving = pos[side, 0][order], fast[side][order]
             # the length of the run of slow disks each disk ends, outward
@@ -194,9 +209,9 @@ def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
             if inside.size:
                 edge[i] = xs[inside[-1]]
     angles = []
-    for side in (left, right):
+    for side, outward in ((left, -1.0), (right, 1.0)):
         ok = np.isfinite(side) & (side > D) & (side < width - D)  # off the walls
-        angles.append(boundary_angle(side[ok], rows[ok]))
+        angles.append(theil_sen_angle(side[ok], rows[ok], outward))
     return left, right, angles[0], angles[1]
 
 

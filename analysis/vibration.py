@@ -45,12 +45,14 @@ def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
     return float(inner[dense].mean())
 
 
-def reaches_lid(heights: np.ndarray, floor_y: np.ndarray, H: float, D: float) -> bool:
-    """Whether a bed's free surface (bed_height above the floor at
-    floor_y, [L]; nan where it has none) ever comes within LID_REACH_D
-    diameters of its lid at height H [L]."""
-    top = np.asarray(heights) + np.asarray(floor_y)
-    return bool(np.any(top[np.isfinite(top)] > H - LID_REACH_D * D))
+def lid_gap(heights: np.ndarray, floor_y: np.ndarray, H: float, D: float) -> float:
+    """How close a bed's free surface comes to its lid at height H [L], in
+    D: the least of H - (bed_height + floor_y) over the frames (heights
+    above the floor at floor_y [L]; nan where a frame has no surface, and
+    nan when none has). Below LID_REACH_D the bed reaches its lid."""
+    top = np.asarray(heights, dtype=float) + np.asarray(floor_y, dtype=float)
+    top = top[np.isfinite(top)]
+    return float((H - top.max()) / D) if top.size else float("nan")
 
 
 def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:

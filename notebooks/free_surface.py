@@ -43,7 +43,7 @@ RUNS = RUNS if RUNS.is_absolute() else REPO / RUNS
 rundir = Path(os.environ.get(
     "HOPPER_RUN", figures.role_run("fig3", "lattice").path(RUNS)))
 run = hopper.load(rundir)
-D, L, g = run.model["D"], run.scene["L"], run.model["g"]
+D, L = run.model["D"], run.scene["L"]
 print(f"hole {run.a:g} D, mu = {run.model['mu']:g}, {len(run.exits)} of "
       f"{run.traj.n_atoms} disks out")
 
@@ -74,12 +74,14 @@ plt.legend(fontsize=7);
 
 # %%
 active = drain.active_boundary_at(run)
+if active["frame"] is None:
+    raise SystemExit(f"{rundir}: never {drain.ACTIVE_AT:.0%} of the disks out (a jam): "
+                     "no flowing region to read")
 k = active["frame"]
 play = run.traj.types[k] == 1
 print(f"t = {active['t']:.2f}: boundary at {active['angle_left']:.0f} (left) and "
-      f"{active['angle_right']:.0f} (right) deg; median speeds "
-      f"{active['resting_speed']:.2f} beyond it, {active['flowing_speed']:.2f} within, "
-      f"in sqrt(g D)")
+      f"{active['angle_right']:.0f} (right) deg; median speed by the walls "
+      f"{active['wall_speed']:.2f} sqrt(g D)")
 speed = np.hypot(*run.traj.vel[k][play].T)
 plt.scatter(*run.traj.pos[k][play].T, c=speed, s=6, cmap="magma")
 plt.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")

@@ -87,13 +87,14 @@ def summary(runs, names, results, facts) -> dict:
         "runs": [{"name": n, "repose_angle_deg": r["repose_angle_deg"],
                   "active_boundary_angle_deg": [r["active"]["angle_left"],
                                                 r["active"]["angle_right"]],
+                  "wall_speed_median": r["active"]["wall_speed"],
                   "tips": r["tips"], "disks_left": r["disks_left"],
                   "crystalline_fraction": r["crystalline_fraction"]}
                  for n, r in zip(names, results)],
         "engines": figio.engines([r.record for r in runs]),
         "parameters": runs[0].model, "a_over_D": runs[0].a,
         "active_speed_over_sqrt_gD": drain.ACTIVE_SPEED, "slow_run": drain.SLOW_RUN,
-        "experiments_repose_deg": paper.REPOSE_EXPERIMENTS,
+        "wall_band_D": drain.WALL_BAND_D, "experiments_repose_deg": paper.REPOSE_EXPERIMENTS,
         "paper_boundary_deg": paper.BOUNDARY_DEG, "dispersity": facts["dispersity"],
     }
 

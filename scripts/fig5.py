@@ -9,7 +9,8 @@ bands bend. Two snapshots (about 15% and 45% of the disks out) of the first
 bed, and the speed of every disk when 30% are out (analysis.drain's
 ACTIVE_AT) with the boundary between the flowing and the resting disks,
 whose angle the paper reads as 60 degrees: read on every bed, its mean and
-95% interval over them, and again at other thresholds (drain.SPEED_FACTORS). Also writes FIGURES/fig5.gif, an animation of the
+95% interval over them, and again at other thresholds and runs of slow
+disks (drain.SPEED_FACTORS, drain.SLOW_RUNS). Also writes FIGURES/fig5.gif, an animation of the
 first bed's discharge.
 """
 from __future__ import annotations
@@ -68,9 +69,9 @@ def draw_boundary(ax, fig, run, active: dict, angles: dict, per_bed: list) -> No
     spread = (f"{angles['mean']:.0f} deg [{lo:.0f}, {hi:.0f}] over {n} of {beds} beds" if n > 1
               else f"{angles['mean']:.0f} deg ({n} of {beds} beds)" if n == 1
               else f"none read ({beds} beds)")
-    frame_axes(ax, run, f"(c) t = {run.t[k]:.2f}, {run.out[k]} out: flowing "
-                        f"(> {drain.ACTIVE_SPEED} sqrt(gD)) vs resting;\n"
-                        f"boundary {spread} (paper {paper.BOUNDARY_DEG:g})")
+    frame_axes(ax, run, f"(c) t = {run.t[k]:.2f}, {run.out[k]} out: the edge of the flow "
+                        f"faster than {drain.ACTIVE_SPEED} sqrt(gD);\n"
+                        f"{spread} (paper's boundary {paper.BOUNDARY_DEG:g})")
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
@@ -80,16 +81,20 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     band = np.floor(run.traj.pos[0, :, 1] / (structure.ROW * D * BAND_ROWS)) % 2
     # a bed that never has that many out shows its last frame (the title says how many are)
     last = run.traj.n_frames - 1
-    frames = [k if (k := run.first_frame_out(f)) is not None else last for f in FRACTIONS_OUT]
+    frames = [k if (k := hopper.first_frame_out(run.out, N, f)) is not None else last
+              for f in FRACTIONS_OUT]
     active = [drain.active_boundary_at(r) for r in loaded]
     per_bed = [drain.boundary_angle(a) for a in active]
     angles = results.mean_interval(per_bed)
-    # the threshold's sensitivity: the same reading at its multiples
+    # the choice's sensitivity: the same reading at other thresholds and
+    # at other runs of slow disks ending the flow
+    def over_beds(**choice) -> dict:
+        return results.mean_interval([drain.boundary_angle(drain.active_boundary_at(r, **choice))
+                                      for r in loaded])
     by_speed = [{"active_speed_over_sqrt_gD": f * drain.ACTIVE_SPEED,
-                 "angle_deg": results.mean_interval(
-                     [drain.boundary_angle(drain.active_boundary_at(r, speed=f * drain.ACTIVE_SPEED))
-                      for r in loaded])}
+                 "angle_deg": over_beds(speed=f * drain.ACTIVE_SPEED)}
                 for f in drain.SPEED_FACTORS]
+    by_run = [{"slow_run": n, "angle_deg": over_beds(slow_run=n)} for n in drain.SLOW_RUNS]
 
     fig, axes = plt.subplots(1, 3, figsize=(14, 5.2), layout="constrained")
     for ax, k, letter in zip(axes[:2], frames, "ab"):
@@ -111,9 +116,10 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                      "t": [a["t"] for a in active],
                      "flanks_deg": [[a["angle_left"], a["angle_right"]] for a in active],
                      "angle_deg_seeds": per_bed, "angle_deg": angles,
-                     "resting_speed_median": [a["resting_speed"] for a in active],
-                     "flowing_speed_median": [a["flowing_speed"] for a in active],
-                     "angle_deg_at_other_speeds": by_speed},
+                     "wall_band_D": drain.WALL_BAND_D,
+                     "wall_speed_median": [a["wall_speed"] for a in active],
+                     "angle_deg_at_other_speeds": by_speed,
+                     "angle_deg_at_other_slow_runs": by_run},
         "animation": f"{Path(stem).name}.gif",
     })
     plt.close(fig)
@@ -122,7 +128,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
 
 def animate(run, band, path: Path, max_frames: int = 80, fps: int = 10, dpi: int = 70) -> None:
     """The discharge as a GIF of up to max_frames frames, to 95% out."""
-    last = run.first_frame_out(0.95)
+    last = hopper.first_frame_out(run.out, run.traj.n_atoms, 0.95)
     last = run.traj.n_frames - 1 if last is None else last
     ks = np.unique(np.linspace(0, last, min(max_frames, last + 1)).astype(int))
     fig, ax = plt.subplots(figsize=(4.5, 4.2), layout="constrained", dpi=dpi)

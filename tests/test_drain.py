@@ -54,9 +54,8 @@ def test_the_boundary_is_read_when_the_fraction_is_out(angle=60.0):
     assert active["angle_left"] == pytest.approx(angle, abs=3.0)
     assert active["angle_right"] == pytest.approx(angle, abs=3.0)
     assert drain.boundary_angle(active) == pytest.approx(angle, abs=3.0)
-    # the disks beyond the boundary are those at rest, the ones within move
-    assert active["resting_speed"] == 0.0
-    assert active["flowing_speed"] == pytest.approx(1.0 / np.sqrt(40.0 * D))
+    # the disks by the walls, beyond the V, rest
+    assert active["wall_speed"] == 0.0
     # at rest, when none are out yet, nothing flows and there is no boundary
     still = drain.active_boundary_at(run, fraction=0.0)
     assert still["t"] == 0.0 and np.isnan(drain.boundary_angle(still))

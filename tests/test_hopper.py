@@ -185,3 +185,12 @@ def test_exits_of_one_fill_height_are_binned_in_the_order_they_left():
     expected = [run.exits.speed[b].mean() for b in np.array_split(np.array(order), 8)]
     got = hopper.depth_bins(run, {"t1": 0.0, "t2": 10.0}, n_bins=8)
     assert got["v"] == expected
+
+
+def test_first_frame_out_and_a_run_that_never_gets_there():
+    """The first frame with at least the fraction out (>=, the count
+    itself), and None where no frame has that many (a jam): not frame 0."""
+    out = np.array([0, 10, 30, 30, 45])
+    assert hopper.first_frame_out(out, 100, 0.3) == 2
+    assert hopper.first_frame_out(out, 100, 0.0) == 0
+    assert hopper.first_frame_out(out, 100, 0.46) is None

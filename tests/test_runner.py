@@ -86,32 +86,57 @@ def test_failing_deck_shows_engine_error(tmp_path, engine, np_ranks):
         capture_output=True, text=True, timeout=120)
     assert result.returncode != 0
     assert "ERROR: Unknown command: no_such_command" in result.stderr
-    assert "32-bit count" not in result.stderr
+    assert HINT not in result.stderr
     assert not (tmp_path / "r" / "done.json").exists()
+
+
+def failing_run(tmp_path, engine, lines: str) -> str:
+    """stderr of the runner on a deck that prints a contact model (dt =
+    1e-13, vmax 1e9) and then runs `lines`, which fail."""
+    deck = tmp_path / "failing.in"
+    deck.write_text(f"include {REPO}/decks/{engine}/setup.in\n"
+                    "region box block 0 1 0 1 -0.5 0.5\n"
+                    "create_box 2 box\n"
+                    "variable dt equal 1.0e-13\n"
+                    'print "CONTACT MODEL: e 0.95 vmax 1e9 D 0.03 dt ${dt}"\n' + lines)
+    result = subprocess.run(
+        RUN_PY + [str(deck), str(tmp_path / "r"), "--engine", engine, "--quiet"],
+        capture_output=True, text=True, timeout=120)
+    assert result.returncode != 0
+    return result.stderr
+
+
+HINT = "outgrew the engine's 32-bit integers"
 
 
 @pytest.mark.engine
 @pytest.mark.parametrize("engine", ENGINES)
 def test_a_step_count_too_large_for_the_engine_is_explained(tmp_path, engine):
     """A run length derived from a time step too short for the engine's
-    32-bit count (LAMMPS names the input line, LIGGGHTS only the run): the
-    failure says which inputs shorten the contact model's dt, and prints
-    it. An unrelated engine error gets no such hint (above)."""
-    deck = tmp_path / "overflow.in"
-    deck.write_text(f"include {REPO}/decks/{engine}/setup.in\n"
-                    "region box block 0 1 0 1 -0.5 0.5\n"
-                    "create_box 2 box\n"
-                    "variable dt equal 1.0e-13\n"
-                    'print "CONTACT MODEL: e 0.95 dt ${dt} dt_over_tc 0.05"\n'
-                    "variable steps equal 1.0/${dt}\n"
-                    "run ${steps}\n")
-    result = subprocess.run(
-        RUN_PY + [str(deck), str(tmp_path / "r"), "--engine", engine, "--quiet"],
-        capture_output=True, text=True, timeout=120)
-    assert result.returncode != 0
-    assert "Invalid run command N value" in result.stderr
-    assert "outgrew the engine's 32-bit count" in result.stderr
-    assert "dt = 1e-13" in result.stderr and "vmax" in result.stderr
+    32-bit count (LAMMPS prints the value, LIGGGHTS does not): the failure
+    prints the contact model's dt and the inputs it comes from."""
+    err = failing_run(tmp_path, engine, "variable steps equal 1.0/${dt}\nrun ${steps}\n")
+    assert "Invalid run command N value" in err
+    assert HINT in err and "dt = 1e-13" in err and "vmax 1e+09" in err
+
+
+@pytest.mark.engine
+def test_a_dump_interval_too_large_is_explained(tmp_path):
+    """LAMMPS's refusal of a dump interval beyond 32 bits gets the hint."""
+    err = failing_run(tmp_path, "lammps",
+                      "variable every equal 1.0/${dt}\n"
+                      "dump d all atom ${every} d.dump\n")
+    assert "out of range" in err and HINT in err
+
+
+@pytest.mark.engine
+@pytest.mark.parametrize("lines", ["variable n equal 2.5\nrun ${n}\n", "run -5\n",
+                                   "region r block 0 1e400 0 1 -0.5 0.5\n"])
+def test_other_count_and_number_errors_get_no_step_hint(tmp_path, lines):
+    """A count refused for being a fraction or negative, and a number out of
+    a double's range, are not a time step too short: no hint."""
+    err = failing_run(tmp_path, "lammps", lines)
+    assert "ERROR" in err and HINT not in err
 
 
 LONG_DECK = """# a run that lasts until it is killed

@@ -75,20 +75,31 @@ def wedge_bed(angle=60.0):
     return pos, np.where(inside[:, None], [0.0, -1.0], [0.0, 0.0]), inside
 
 
-@pytest.mark.parametrize("angle", [45.0, 60.0, 80.0])
-def test_boundary_angle_of_a_scattered_line_with_a_stray_row(angle):
-    """A boundary read at 20 heights, its x scattered by up to a disk and
-    one row's edge gone to the wall: the angle within 3 degrees. A
-    least-squares line of height against x (the surface's flank fit)
-    flattens the steep ones."""
+@pytest.mark.parametrize("angle", [45.0, 60.0, 80.0, 100.0])
+def test_theil_sen_angle_of_a_scattered_line_with_a_stray_row(angle):
+    """A left flank read at 20 heights, its x scattered by up to a disk and
+    one row's edge gone to the wall: the angle within 3 degrees, above 90
+    where it leans in over the flow, and the same for the mirror image
+    seen from the right. A least-squares line of height against x (the
+    surface's flank fit) flattens the steep ones."""
     rng = np.random.default_rng(3)
     y = np.arange(1, 21) * structure.ROW * D
     x = 0.4 - y / np.tan(np.radians(angle)) + rng.uniform(-D, D, len(y))
     x[15] = 1.5 * D
-    assert surface.boundary_angle(x, y) == pytest.approx(angle, abs=3.0)
-    if angle >= 80:
+    assert surface.theil_sen_angle(x, y, -1.0) == pytest.approx(angle, abs=3.0)
+    assert surface.theil_sen_angle(1.0 - x, y, 1.0) == pytest.approx(angle, abs=3.0)
+    if angle == 80.0:
         assert surface.flank_angle(x, y) < angle - 20
-    assert surface.boundary_angle(0.3 + 0 * y, y) == 90.0
+    assert surface.theil_sen_angle(0.3 + 0 * y, y, -1.0) == 90.0
+
+
+def test_each_disk_belongs_to_one_row_at_most():
+    """Rows 0.87 D apart: a disk goes to its nearest row, or to none when
+    it lies D/2 or more from every row (bands of one D would overlap)."""
+    rows = np.arange(1, 4) * structure.ROW * D
+    y = np.array([rows[0], rows[0] + 0.44 * structure.ROW * D,
+                  rows[0] + 0.56 * structure.ROW * D, rows[-1] + 0.6 * D, 0.0])
+    assert surface.nearest_rows(y, rows, D).tolist() == [0, 0, 1, -1, -1]
 
 
 def test_active_boundary_of_a_known_wedge():
@@ -130,9 +141,8 @@ def test_active_boundary_ignores_lone_movers_and_lone_resting_disks():
 def test_real_discharge(shared_scene):
     """A 8 D hole with friction mu = 0.5 (the fig3 run, shortened): the dip's
     bottom descends, and the flowing region meets the resting lattice along
-    lines near the lattice's 60 degrees (measured 64 and 67 at the contact
-    model's stiffer default; in fig3 at the hopper's setting 58 and 57; band
-    50-75)."""
+    lines near the lattice's 60 degrees (band 50-75; fig3.json has the
+    angles at the hopper's own setting)."""
     from analysis import drain, hopper
 
     run = hopper.load(shared_scene("hopper", "lammps", D=SETTLED_D, a=8, mu=0.5,

@@ -456,15 +456,14 @@ def test_a_kick_is_whole_in_a_run_cut_without_setups(run_scene, v_in, phase):
         assert cut[0] == whole[0] and cut[1] == pytest.approx(whole[1], abs=1e-9 * max(v_in, 1.0))
 
 
-def test_a_bed_reaches_its_lid_within_lid_reach_D_diameters():
-    """The free surface's top (height above the floor plus the floor's
-    position) against the lid at H less LID_REACH_D diameters; frames
-    without a surface (nan) are ignored, not read as 0 or as the lid."""
+def test_the_gap_between_a_bed_and_its_lid():
+    """The free surface's highest top (height above the floor plus the
+    floor's position) below the lid, in D; frames without a surface (nan)
+    are ignored, not read as 0 or as the lid."""
     D, H = 0.02, 1.0
-    edge = H - vibration.LID_REACH_D * D
     still = np.zeros(3)
-    assert not vibration.reaches_lid([0.5, edge - 0.1 * D, np.nan], still, H, D)
-    assert vibration.reaches_lid([0.5, edge + 0.1 * D, np.nan], still, H, D)
+    assert vibration.lid_gap([0.5, H - 1.5 * D, np.nan], still, H, D) == pytest.approx(1.5)
     # a moving floor lifts the bed's top with it
-    assert vibration.reaches_lid([0.5, edge - 0.1 * D, 0.5], [0.0, 0.2 * D, 0.0], H, D)
-    assert not vibration.reaches_lid([np.nan, np.nan], [0.0, 0.0], H, D)
+    assert vibration.lid_gap([0.5, H - 1.5 * D, 0.5], [0.0, 0.2 * D, 0.0], H, D) == \
+        pytest.approx(1.3)
+    assert np.isnan(vibration.lid_gap([np.nan, np.nan], [0.0, 0.0], H, D))

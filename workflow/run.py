@@ -80,13 +80,17 @@ OPENMPI_MPIRUN = "/usr/bin/mpirun.openmpi"
 LIGGGHTS = "/usr/bin/liggghts"
 
 ERROR_LINE = re.compile(r"(ERROR|GUARD FAILED)")
-# the input line an engine names beside its error (LAMMPS, LIGGGHTS)
+# the input line LAMMPS names beside its error
 CONTEXT_LINE = re.compile(r"^Last input line:")
-# an integer a deck derived that outgrew the engine's 32-bit count: LAMMPS
-# names the input line (a variable in it), LIGGGHTS only a run's length
-INT_OVERFLOW = re.compile(r"(out of range|Expected integer)")
-RUN_LENGTH_INVALID = re.compile(r"Invalid run command N value")
-DT_IN_MODEL = re.compile(r"^CONTACT MODEL:.*\bdt (\S+)")
+# an engine refusing a count of steps, with the value where it prints one:
+# LAMMPS for an interval or a run's length, LIGGGHTS for a run's (no value)
+STEP_COUNT_ERRORS = (re.compile(r"ERROR: Integer (\S+) in input script .* is out of range"),
+                     re.compile(r"ERROR: Expected integer parameter instead of '([^']+)'"),
+                     re.compile(r"ERROR: Invalid run command N value: (\S+)"),
+                     re.compile(r"ERROR: Invalid run command N value \("))
+INT32_MAX = 2**31 - 1
+# the contact model's inputs its time step is derived from (contact_model.in)
+DT_INPUTS = ("vmax", "kn", "D", "m", "overlap_tol", "dt_over_tc")
 GUARD_LINE = re.compile(r"GUARD FAILED:\s*(.*)")
 # lines worth showing as they come: the decks' tagged summaries, warnings
 TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
@@ -597,7 +601,6 @@ class Outcome:
     refused: str | None = None
     breach: str | None = None
     peaks: dict | None = None       # overlap_peaks of its run directory
-    dt: str | None = None           # the time step its CONTACT MODEL line printed
 
     def failure(self, deck: Path, engine: str, rundir: Path) -> str | None:
         """The failure's one-paragraph description, or None."""
@@ -608,26 +611,48 @@ class Outcome:
             return self.breach
         shown = "\n  ".join(self.errors) or ("(the engine printed no error line; "
                                               f"see {rundir / SCREEN})")
-        hint = overflow_hint(self.errors, self.dt)
+        hint = overflow_hint(self.errors, contact_model(rundir))
         return (f"{engine} failed in {rundir} ({exit_status(self.status)}):\n  {shown}"
                 + (f"\n{hint}" if hint else ""))
 
 
-def overflow_hint(errors: list[str], dt: str | None) -> str | None:
-    """Why an engine refused an integer the deck derived from a number of
-    steps (a dump's or a check's interval: steps = time / dt), in the
-    inputs' terms; None for other errors. errors: the engine's error lines
-    and the input line it named; dt: the contact model's time step."""
-    text = "\n".join(errors)
-    derived = any(CONTEXT_LINE.match(line) and "${" in line for line in errors)
-    if not ((INT_OVERFLOW.search(text) and derived) or RUN_LENGTH_INVALID.search(text)):
+def overflow_hint(errors: list[str], model: dict | None) -> str | None:
+    """Why an engine refused a count of steps (a dump's interval, a run's
+    length) that outgrew its 32-bit integers, in the contact model's terms;
+    None for any other error, or without a contact model (model: the
+    numbers of its CONTACT MODEL line). LIGGGHTS prints no value, so its
+    refusal of a run's length is taken for one."""
+    refused = [(m.group(1) if pattern.groups else None)
+               for line in errors for pattern in STEP_COUNT_ERRORS
+               if (m := pattern.search(line))]
+    if not refused or model is None or "dt" not in model:
         return None
-    step = f"dt = {dt}" if dt else "dt"
-    return ("  a number of steps the deck derived outgrew the engine's 32-bit count: the "
-            f"contact model's time step ({step}, CONTACT MODEL line of {SCREEN}) is that "
-            "short. It shrinks with overlap_tol D / vmax, and vmax grows with a scene's "
-            "speeds (sqrt(kT / m) for a gas): give the scene a larger D or overlap_tol, "
-            "or a smaller vmax or kT / m")
+    value = refused[0]
+    if value is not None and not (engine_number(value) > INT32_MAX):
+        return None     # a count refused for another reason: a fraction, a negative
+    given = ", ".join(f"{k} {model[k]:g}" for k in DT_INPUTS if k in model)
+    return (f"  a count of steps outgrew the engine's 32-bit integers: the contact model's "
+            f"time step dt = {model['dt']:g} is that short ({given}; "
+            "decks/common/contact_model.in derives dt from them, and a scene may derive "
+            "vmax from its own speeds)")
+
+
+def engine_number(text: str) -> float:
+    """text as a number, nan when it is none (an engine's own spelling)."""
+    try:
+        return float(text)
+    except ValueError:
+        return float("nan")
+
+
+def contact_model(rundir: Path) -> dict | None:
+    """The numbers of the run's CONTACT MODEL line (screen.log), None when
+    it printed none."""
+    from analysis import printed
+    try:
+        return printed.read_printed(rundir, "CONTACT MODEL")
+    except (printed.DataError, ValueError):
+        return None
 
 
 def exit_status(status: int) -> str:
@@ -697,8 +722,6 @@ def _follow(proc, screen, rundir: Path, echo) -> Outcome:
                 out.version = f"{match.group(1)} {match.group(2)}"
             if (ERROR_LINE.search(line) or CONTEXT_LINE.match(line)) and len(out.errors) < 20:
                 out.errors.append(line.rstrip())
-            if match := DT_IN_MODEL.match(line):
-                out.dt = match.group(1)
             if echo and (TAGGED_LINE.match(line) or ERROR_LINE.search(line)
                          or (THERMO_LINE.match(line) and time.time()
                              - last_progress > PROGRESS_SECONDS)):
