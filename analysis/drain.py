@@ -14,17 +14,17 @@ from . import hopper, settling, structure, surface
 from .hopper import JAMMED, HopperRun
 
 N_PROFILES = 7
-# a disk flows when faster than ACTIVE_SPEED sqrt(g D). The speeds fall off
-# smoothly from the hole outward, with no gap between a flowing and a
-# resting group, so the threshold is a choice: the angle is read again at
-# SPEED_FACTORS multiples of it and at other SLOW_RUNS to show how much the
-# choice moves it. 0.2 lies within the speeds by the frictionless walls of
-# fig 5's beds (wall_speed), where lone fast disks then carry the walk on
+# a disk flows when faster than ACTIVE_SPEED sqrt(g D). Where the walls
+# have no friction the whole bed drifts towards the hole (wall_drift), as
+# the paper says of such beds, so the threshold is a choice, not the edge
+# of a region at rest: the angle is read again at SPEED_FACTORS multiples
+# of it and at other SLOW_RUNS to show how much the choice moves it. At the
+# lowest of those the walk goes on through the drifting disks by the walls
 ACTIVE_SPEED = 0.5
 SLOW_RUN = 3         # slow disks in a row, outward from the hole, that end the flow
 SPEED_FACTORS = (0.4, 0.6, 1.4, 2.0)
 SLOW_RUNS = (1, 5)
-WALL_BAND_D = 3.0    # the disks this many D from a side wall, whose speed wall_speed is
+WALL_BAND_D = 3.0    # the disks this many D from a side wall, whose drift wall_drift is
 ACTIVE_AT = 0.3      # fraction of the disks out when the boundary is taken
 MIN_DIP_D = 2.0      # a surface dips where it lies this many D below its rims
 
@@ -78,17 +78,17 @@ def extract(run: HopperRun) -> dict:
 def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT,
                        speed: float = ACTIVE_SPEED, slow_run: int = SLOW_RUN) -> dict:
     """The boundary between the flowing disks (faster than `speed`
-    sqrt(g D)) and the resting ones, in the first frame with `fraction` of
+    sqrt(g D)) and the slower ones, in the first frame with `fraction` of
     the disks out (`frame`): its time t [T], the heights of the rows it is
     read at, its x on either side of the hole [L] and each flank's angle
     from the horizontal [deg] (analysis.surface.active_boundary, walked out
     from the hole, ended by `slow_run` slow disks; nan where a flank has
-    too few rows). `wall_speed` [sqrt(g D)]: the median speed of the rows'
-    disks within WALL_BAND_D diameters of a side wall, how far from rest
-    the bed is where no flow reaches, read without the threshold. A run
-    that never has that many out (a jam) has no such frame: `frame` None
-    and every number nan. The paper reads its fig 5's "sharp boundary
-    between the active regime and the passive regime" as 60 degrees."""
+    too few rows). `wall_drift` [sqrt(g D)]: wall_drift of the rows' disks,
+    how far from rest the bed is where the flow ends, read without the
+    threshold. A run that never has that many out (a jam) has no such
+    frame: `frame` None and every number nan. The paper reads its fig 5's
+    "sharp boundary between the active regime and the passive regime" as
+    60 degrees."""
     D, L = run.model["D"], run.scene["L"]
     rows = np.arange(1, 25) * structure.ROW * D
     k = hopper.first_frame_out(run.out, run.traj.n_atoms, fraction)
@@ -96,18 +96,28 @@ def active_boundary_at(run: HopperRun, fraction: float = ACTIVE_AT,
         nan = np.full(len(rows), np.nan)
         return {"frame": None, "t": float("nan"), "rows": rows, "left": nan, "right": nan,
                 "angle_left": float("nan"), "angle_right": float("nan"),
-                "wall_speed": float("nan")}
+                "wall_drift": float("nan")}
     play = run.traj.types[k] == 1
     pos, vel = run.traj.pos[k][play], run.traj.vel[k][play]
     unit = np.sqrt(run.model["g"] * D)
     left, right, a_left, a_right = surface.active_boundary(
         pos, vel, D, L, 0.5 * L, speed * unit, rows, slow_run)
-    by_wall = (surface.nearest_rows(pos[:, 1], rows, D) >= 0) & (
-        np.minimum(pos[:, 0], L - pos[:, 0]) < WALL_BAND_D * D)
-    v = np.hypot(vel[by_wall, 0], vel[by_wall, 1]) / unit
+    in_rows = surface.nearest_rows(pos[:, 1], rows, D) >= 0
     return {"frame": k, "t": float(run.t[k]), "rows": rows, "left": left, "right": right,
             "angle_left": a_left, "angle_right": a_right,
-            "wall_speed": float(np.median(v)) if len(v) else float("nan")}
+            "wall_drift": wall_drift(pos[in_rows], vel[in_rows], D, L) / unit}
+
+
+def wall_drift(pos: np.ndarray, vel: np.ndarray, D: float, width: float) -> float:
+    """The median velocity towards the hole's centre (x = width/2 on the
+    floor) of the disks within WALL_BAND_D diameters of a side wall [L/T]:
+    how fast the bed drifts towards the hole far from it (a rattle in
+    place adds nothing on average); nan when no disk is there."""
+    by_wall = np.minimum(pos[:, 0], width - pos[:, 0]) < WALL_BAND_D * D
+    towards = np.array([0.5 * width, 0.0]) - pos[by_wall]
+    towards /= np.linalg.norm(towards, axis=1)[:, None]
+    drift = np.sum(vel[by_wall] * towards, axis=1)
+    return float(np.median(drift)) if len(drift) else float("nan")
 
 
 def flank_mean(left: float, right: float) -> float:

@@ -269,7 +269,6 @@ class HopperRun:
     def a(self) -> float:
         return self.scene["a"]
 
-
     @cached_property
     def fill_heights(self) -> np.ndarray:
         """(F,) mean free-surface height of every frame [L], computed once

@@ -165,18 +165,23 @@ def theil_sen_angle(x: np.ndarray, y: np.ndarray, outward: float) -> float:
     return float(np.degrees(np.arctan2(1.0, outward * dx_dy)))
 
 
-def nearest_rows(y: np.ndarray, rows: np.ndarray, D: float) -> np.ndarray:
+def nearest_rows(y, rows: np.ndarray, D: float) -> np.ndarray:
     """Index of the row of `rows` [L] nearest each height y [L], -1 where
-    none lies within D/2: each disk belongs to one row at most, where bands
-    of one D around rows 0.87 D apart would overlap."""
-    gap = np.abs(np.asarray(y)[:, None] - np.asarray(rows)[None, :])
+    none lies within D/2 (or y or the rows are nan, or there are no rows):
+    each disk belongs to one row at most, where bands of one D around rows
+    0.87 D apart would overlap."""
+    y, rows = np.atleast_1d(np.asarray(y, float)), np.asarray(rows, float)
+    if not rows.size:
+        return np.full(len(y), -1)
+    gap = np.abs(y[:, None] - rows[None, :])
+    gap[np.isnan(gap)] = np.inf
     idx = np.argmin(gap, axis=1)
     return np.where(gap[np.arange(len(idx)), idx] < 0.5 * D, idx, -1)
 
 
 def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
                     centre: float, speed: float, rows: np.ndarray, slow_run: int = 3):
-    """Where the flowing region around `centre` meets the resting one, on
+    """Where the flowing region around `centre` meets the slower disks, on
     each side.
 
     Each disk belongs to its nearest of the heights `rows` [L] (within
@@ -184,10 +189,10 @@ def active_boundary(pos: np.ndarray, vel: np.ndarray, D: float, width: float,
     on each side (a disk at the centre is on the right); the flowing
     region ends at the last disk faster than `speed` [L/T] before the
     first `slow_run` slower ones in a row. A lone slow disk inside the
-    flow, or a lone fast one among the resting disks (a rattler by a
+    flow, or a lone fast one among the slower disks (a rattler by a
     wall), does not move the boundary. Returns (left x, right x) per row
-    [L] (nan where the disks nearest the centre already rest, or there are
-    none) and each side's angle [deg] (theil_sen_angle of its points off
+    [L] (nan where the disks nearest the centre are already slow, or there
+    are none) and each side's angle [deg] (theil_sen_angle of its points off
     the walls).
     """
     fast = np.hypot(vel[:, 0], vel[:, 1]) > speed

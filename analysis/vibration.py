@@ -47,12 +47,18 @@ def bed_height(pos: np.ndarray, D: float, width: float, floor_y: float,
 
 def lid_gap(heights: np.ndarray, floor_y: np.ndarray, H: float, D: float) -> float:
     """How close a bed's free surface comes to its lid at height H [L], in
-    D: the least of H - (bed_height + floor_y) over the frames (heights
-    above the floor at floor_y [L]; nan where a frame has no surface, and
-    nan when none has). Below LID_REACH_D the bed reaches its lid."""
+    D: the least of H - (bed_height + floor_y) over the frames with a
+    surface (heights above the floor at floor_y [L], nan in a frame
+    without one); nan when no frame has one."""
     top = np.asarray(heights, dtype=float) + np.asarray(floor_y, dtype=float)
     top = top[np.isfinite(top)]
     return float((H - top.max()) / D) if top.size else float("nan")
+
+
+def reaches_lid(gap_D: float) -> bool:
+    """Whether a bed comes within LID_REACH_D diameters of its lid (gap_D:
+    lid_gap); a bed without a surface (nan) does not."""
+    return bool(gap_D < LID_REACH_D)
 
 
 def expansion(t: np.ndarray, heights: np.ndarray, t_from: float) -> float:

@@ -80,8 +80,8 @@ if active["frame"] is None:
 k = active["frame"]
 play = run.traj.types[k] == 1
 print(f"t = {active['t']:.2f}: boundary at {active['angle_left']:.0f} (left) and "
-      f"{active['angle_right']:.0f} (right) deg; median speed by the walls "
-      f"{active['wall_speed']:.2f} sqrt(g D)")
+      f"{active['angle_right']:.0f} (right) deg; drift towards the hole by the walls "
+      f"{active['wall_drift']:.3f} sqrt(g D)")
 speed = np.hypot(*run.traj.vel[k][play].T)
 plt.scatter(*run.traj.pos[k][play].T, c=speed, s=6, cmap="magma")
 plt.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")

@@ -87,7 +87,7 @@ def summary(runs, names, results, facts) -> dict:
         "runs": [{"name": n, "repose_angle_deg": r["repose_angle_deg"],
                   "active_boundary_angle_deg": [r["active"]["angle_left"],
                                                 r["active"]["angle_right"]],
-                  "wall_speed_median": r["active"]["wall_speed"],
+                  "wall_drift": r["active"]["wall_drift"],
                   "tips": r["tips"], "disks_left": r["disks_left"],
                   "crystalline_fraction": r["crystalline_fraction"]}
                  for n, r in zip(names, results)],

@@ -7,11 +7,12 @@ like dyed layers in an experiment, so the free-falling wedge above the hole,
 the radial flow towards it and the slower regions at the sides show as the
 bands bend. Two snapshots (about 15% and 45% of the disks out) of the first
 bed, and the speed of every disk when 30% are out (analysis.drain's
-ACTIVE_AT) with the boundary between the flowing and the resting disks,
-whose angle the paper reads as 60 degrees: read on every bed, its mean and
-95% interval over them, and again at other thresholds and runs of slow
-disks (drain.SPEED_FACTORS, drain.SLOW_RUNS). Also writes FIGURES/fig5.gif, an animation of the
-first bed's discharge.
+ACTIVE_AT) with the edge of the flow faster than drain.ACTIVE_SPEED, where
+the paper reads a boundary between active and passive regions at 60
+degrees: read on every bed, its mean and 95% interval over them, and again
+at other thresholds and runs of slow disks (drain.SPEED_FACTORS,
+drain.SLOW_RUNS). Also writes FIGURES/fig5.gif, an animation of the first
+bed's discharge.
 """
 from __future__ import annotations
 
@@ -117,7 +118,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                      "flanks_deg": [[a["angle_left"], a["angle_right"]] for a in active],
                      "angle_deg_seeds": per_bed, "angle_deg": angles,
                      "wall_band_D": drain.WALL_BAND_D,
-                     "wall_speed_median": [a["wall_speed"] for a in active],
+                     "wall_drift": [a["wall_drift"] for a in active],
                      "angle_deg_at_other_speeds": by_speed,
                      "angle_deg_at_other_slow_runs": by_run},
         "animation": f"{Path(stem).name}.gif",

@@ -133,7 +133,7 @@ def floor_entry(row, k: int, members: list, floor: str, count: int | None) -> di
             **mean, "e": model["e"], "e_t": model["e_t"], "g": model["g"],
             "D": D, "L": L, "H": H, "N": traj.n_atoms,
             "lid_gap_D": (gap := vibration.lid_gap(s["bed_height"], s["floor_y"], H, D)),
-            "reaches_lid": bool(gap < vibration.LID_REACH_D), "lid_reach_D": vibration.LID_REACH_D,
+            "reaches_lid": vibration.reaches_lid(gap), "lid_reach_D": vibration.LID_REACH_D,
             "t_run": scene["t_run"], "kn": model.get("kn"), "dt": model["dt"],
             "t": s["t"], "bed_height": s["bed_height"], "com_height": s["com_height"],
             "temperature": s["temperature"],

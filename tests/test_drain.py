@@ -45,6 +45,11 @@ def test_the_boundary_is_read_when_the_fraction_is_out(angle=60.0):
     n = len(pos)
     inside = pos[:, 1] > np.tan(np.radians(angle)) * (np.abs(pos[:, 0] - 0.5 * L) - 0.1)
     vel = np.stack([np.zeros((n, 2)), np.where(inside[:, None], [0.0, -1.0], [0.0, 0.0])])
+    # the disks by the walls drift towards the hole at 0.1 L/T, slower than
+    # any threshold the reading takes
+    by_wall = np.minimum(pos[:, 0], L - pos[:, 0]) < drain.WALL_BAND_D * D
+    towards = np.array([0.5 * L, 0.0]) - pos[by_wall]
+    vel[1, by_wall] = 0.1 * towards / np.linalg.norm(towards, axis=1)[:, None]
     traj = SimpleNamespace(pos=np.stack([pos, pos]), vel=vel, types=np.ones((2, n), int),
                            n_atoms=n)
     run = SimpleNamespace(model={"D": D, "g": 40.0}, scene={"L": L}, traj=traj,
@@ -54,8 +59,7 @@ def test_the_boundary_is_read_when_the_fraction_is_out(angle=60.0):
     assert active["angle_left"] == pytest.approx(angle, abs=3.0)
     assert active["angle_right"] == pytest.approx(angle, abs=3.0)
     assert drain.boundary_angle(active) == pytest.approx(angle, abs=3.0)
-    # the disks by the walls, beyond the V, rest
-    assert active["wall_speed"] == 0.0
+    assert active["wall_drift"] == pytest.approx(0.1 / np.sqrt(40.0 * D))
     # at rest, when none are out yet, nothing flows and there is no boundary
     still = drain.active_boundary_at(run, fraction=0.0)
     assert still["t"] == 0.0 and np.isnan(drain.boundary_angle(still))
@@ -63,3 +67,17 @@ def test_the_boundary_is_read_when_the_fraction_is_out(angle=60.0):
     jammed = drain.active_boundary_at(run, fraction=0.5)
     assert jammed["frame"] is None and np.isnan(jammed["t"])
     assert np.isnan(drain.boundary_angle(jammed))
+
+
+def test_wall_drift_is_the_drift_towards_the_hole_by_the_walls():
+    """The median velocity component towards the hole's centre of the disks
+    within WALL_BAND_D of a side wall: a disk moving along the wall, or one
+    away from the walls, adds nothing; no disk by a wall gives nan."""
+    near = drain.WALL_BAND_D * D / 2
+    pos = np.array([[near, 0.0], [L - near, 0.0], [near, 0.1], [0.5 * L, 0.2]])
+    vel = np.array([[0.3, 0.0], [-0.3, 0.0], [0.3, 0.0], [0.0, -5.0]])
+    # the third disk's drift: 0.3 times the cosine of its bearing to the hole
+    third = 0.3 * (0.5 * L - near) / np.hypot(0.5 * L - near, 0.1)
+    assert drain.wall_drift(pos, vel, D, L) == pytest.approx(0.3)
+    assert drain.wall_drift(pos[2:], vel[2:], D, L) == pytest.approx(third)
+    assert np.isnan(drain.wall_drift(pos[3:], vel[3:], D, L))

@@ -131,12 +131,25 @@ def test_a_dump_interval_too_large_is_explained(tmp_path):
 
 @pytest.mark.engine
 @pytest.mark.parametrize("lines", ["variable n equal 2.5\nrun ${n}\n", "run -5\n",
-                                   "region r block 0 1e400 0 1 -0.5 0.5\n"])
+                                   "region r block 0 1e400 0 1 -0.5 0.5\n",
+                                   "variable big equal 3000000000\n"
+                                   "create_atoms 1 random ${big} 12345 NULL\n"])
 def test_other_count_and_number_errors_get_no_step_hint(tmp_path, lines):
-    """A count refused for being a fraction or negative, and a number out of
-    a double's range, are not a time step too short: no hint."""
+    """On LAMMPS, a count refused for being a fraction or negative, a
+    number out of a double's range, and a count beyond 32 bits that is no
+    count of steps (atoms to create) are not a time step too short: no
+    hint."""
     err = failing_run(tmp_path, "lammps", lines)
     assert "ERROR" in err and HINT not in err
+
+
+@pytest.mark.engine
+def test_liggghts_count_errors_get_a_hint_that_says_it_may_be_another(tmp_path):
+    """LIGGGHTS refuses a negative run as it refuses one too long, without
+    the value: the hint says it cannot tell."""
+    err = failing_run(tmp_path, "liggghts", "run -5\n")
+    assert "Invalid run command N value" in err
+    assert "prints no value: if this is a count of steps" in err
 
 
 LONG_DECK = """# a run that lasts until it is killed

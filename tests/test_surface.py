@@ -102,6 +102,23 @@ def test_each_disk_belongs_to_one_row_at_most():
     assert surface.nearest_rows(y, rows, D).tolist() == [0, 0, 1, -1, -1]
 
 
+def test_a_disk_at_the_centre_is_on_the_right():
+    """A fast disk exactly at the centre bounds the right side's flow, not
+    the left's, and is not lost between them."""
+    pos = np.array([[0.5, 2 * structure.ROW * D], [0.5 - D, 2 * structure.ROW * D]])
+    vel = np.array([[0.0, -1.0], [0.0, 0.0]])
+    rows = np.array([2 * structure.ROW * D])
+    left, right, _, _ = surface.active_boundary(pos, vel, D, W, 0.5, 0.1, rows, slow_run=1)
+    assert right[0] == 0.5 and np.isnan(left[0])
+
+
+def test_nearest_rows_without_rows_or_with_nan():
+    rows = np.arange(1, 4) * structure.ROW * D
+    assert surface.nearest_rows(rows[1], rows, D).tolist() == [1]
+    assert surface.nearest_rows([np.nan, rows[0]], rows, D).tolist() == [-1, 0]
+    assert surface.nearest_rows([rows[0]], np.array([]), D).tolist() == [-1]
+
+
 def test_active_boundary_of_a_known_wedge():
     """Disks inside a 60 degree V above x = 0.5 move, the others rest."""
     pos, vel, _ = wedge_bed()

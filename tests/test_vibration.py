@@ -467,3 +467,6 @@ def test_the_gap_between_a_bed_and_its_lid():
     assert vibration.lid_gap([0.5, H - 1.5 * D, 0.5], [0.0, 0.2 * D, 0.0], H, D) == \
         pytest.approx(1.3)
     assert np.isnan(vibration.lid_gap([np.nan, np.nan], [0.0, 0.0], H, D))
+    assert vibration.reaches_lid(vibration.LID_REACH_D * 0.99)
+    assert not vibration.reaches_lid(vibration.LID_REACH_D)
+    assert not vibration.reaches_lid(float("nan"))

@@ -82,15 +82,18 @@ LIGGGHTS = "/usr/bin/liggghts"
 ERROR_LINE = re.compile(r"(ERROR|GUARD FAILED)")
 # the input line LAMMPS names beside its error
 CONTEXT_LINE = re.compile(r"^Last input line:")
-# an engine refusing a count of steps, with the value where it prints one:
-# LAMMPS for an interval or a run's length, LIGGGHTS for a run's (no value)
-STEP_COUNT_ERRORS = (re.compile(r"ERROR: Integer (\S+) in input script .* is out of range"),
-                     re.compile(r"ERROR: Expected integer parameter instead of '([^']+)'"),
-                     re.compile(r"ERROR: Invalid run command N value: (\S+)"),
-                     re.compile(r"ERROR: Invalid run command N value \("))
+# an engine refusing a count: LAMMPS prints the value and names the input
+# line, LIGGGHTS does neither
+COUNT_ERRORS_VALUED = (re.compile(r"ERROR: Integer (\S+) in input script .* is out of range"),
+                       re.compile(r"ERROR: Expected integer parameter instead of '([^']+)'"),
+                       re.compile(r"ERROR: Invalid run command N value: (\S+)"))
+COUNT_ERRORS_VALUELESS = (re.compile(r"ERROR: Invalid run command N value \("),
+                          re.compile(r"ERROR: Expected integer parameter in input script"))
+# the commands whose counts are steps (a run's length, an output's interval)
+STEP_COMMANDS = ("run", "dump", "thermo", "restart", "fix")
 INT32_MAX = 2**31 - 1
-# the contact model's inputs its time step is derived from (contact_model.in)
-DT_INPUTS = ("vmax", "kn", "D", "m", "overlap_tol", "dt_over_tc")
+# among the contact model's inputs its time step is derived from (contact_model.in)
+DT_INPUTS = ("vmax", "kn", "D", "m", "e", "g", "overlap_tol", "dt_over_tc")
 GUARD_LINE = re.compile(r"GUARD FAILED:\s*(.*)")
 # lines worth showing as they come: the decks' tagged summaries, warnings
 TAGGED_LINE = re.compile(r"^([A-Z][A-Z ]+:|WARNING)")
@@ -620,21 +623,28 @@ def overflow_hint(errors: list[str], model: dict | None) -> str | None:
     """Why an engine refused a count of steps (a dump's interval, a run's
     length) that outgrew its 32-bit integers, in the contact model's terms;
     None for any other error, or without a contact model (model: the
-    numbers of its CONTACT MODEL line). LIGGGHTS prints no value, so its
-    refusal of a run's length is taken for one."""
-    refused = [(m.group(1) if pattern.groups else None)
-               for line in errors for pattern in STEP_COUNT_ERRORS
-               if (m := pattern.search(line))]
-    if not refused or model is None or "dt" not in model:
+    numbers of its CONTACT MODEL line). On LAMMPS the count must exceed
+    2^31 - 1 in a command that counts steps; LIGGGHTS prints neither, so
+    its hint says it may be another count."""
+    if model is None or "dt" not in model:
         return None
-    value = refused[0]
-    if value is not None and not (engine_number(value) > INT32_MAX):
-        return None     # a count refused for another reason: a fraction, a negative
+    context = [line.split(":", 1)[1].split() for line in errors if CONTEXT_LINE.match(line)]
+    command = context[0][0] if context and context[0] else None
+    valued = [m.group(1) for line in errors for pattern in COUNT_ERRORS_VALUED
+              if (m := pattern.search(line))]
+    if valued:
+        if command not in STEP_COMMANDS or not engine_number(valued[0]) > INT32_MAX:
+            return None     # another count, or one refused as a fraction or a negative
+        lead = "a count of steps outgrew the engine's 32-bit integers"
+    elif any(pattern.search(line) for line in errors for pattern in COUNT_ERRORS_VALUELESS):
+        lead = ("the engine prints no value: if this is a count of steps, it outgrew the "
+                "engine's 32-bit integers")
+    else:
+        return None
     given = ", ".join(f"{k} {model[k]:g}" for k in DT_INPUTS if k in model)
-    return (f"  a count of steps outgrew the engine's 32-bit integers: the contact model's "
-            f"time step dt = {model['dt']:g} is that short ({given}; "
-            "decks/common/contact_model.in derives dt from them, and a scene may derive "
-            "vmax from its own speeds)")
+    return (f"  {lead}: the contact model's time step dt = {model['dt']:g} is that short "
+            f"({given}, among others; decks/common/contact_model.in derives dt from "
+            "them, and a scene may derive vmax from its own speeds)")
 
 
 def engine_number(text: str) -> float:
