@@ -65,14 +65,20 @@ def draw_boundary(ax, fig, run, active: dict, angles: dict, per_bed: list) -> No
     bar = fig.colorbar(coll, ax=ax, label="speed / sqrt(g D)", shrink=0.7)
     bar.ax.axhline(drain.ACTIVE_SPEED, color="c", lw=2)  # the flowing threshold
     ax.plot(active["left"], active["rows"], "c.-", active["right"], active["rows"], "c.-")
+    # the paper's boundary, from the hole's rims outward up to the top row read
+    top = active["rows"][-1]
+    run_out = top / np.tan(np.radians(paper.BOUNDARY_DEG))
+    lo_x, hi_x = run.scene["hole_lo"], run.scene["hole_hi"]
+    ax.plot([lo_x, lo_x - run_out], [0, top], [hi_x, hi_x + run_out], [0, top],
+            color="lime", ls="--", lw=1.2, zorder=3)
     lo, hi = angles["interval"]
     n, beds = angles["n"], len(per_bed)
     spread = (f"{angles['mean']:.0f} deg [{lo:.0f}, {hi:.0f}] over {n} of {beds} beds" if n > 1
               else f"{angles['mean']:.0f} deg ({n} of {beds} beds)" if n == 1
               else f"none read ({beds} beds)")
     frame_axes(ax, run, f"(c) t = {run.t[k]:.2f}, {run.out[k]} out: the edge of the flow "
-                        f"faster than {drain.ACTIVE_SPEED} sqrt(gD);\n"
-                        f"{spread} (paper's boundary {paper.BOUNDARY_DEG:g})")
+                        f"faster than {drain.ACTIVE_SPEED} sqrt(gD) (cyan);\n"
+                        f"{spread} (paper's boundary {paper.BOUNDARY_DEG:g}, green dashed)")
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
