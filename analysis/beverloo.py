@@ -202,10 +202,14 @@ def fit_centre_velocity(xi: np.ndarray, v: np.ndarray, v_err: np.ndarray,
     return v0, float(err * np.sqrt(max(chi2, 1.0)))
 
 
-def power_law_fit(x: np.ndarray, y: np.ndarray, y_err: np.ndarray) -> dict:
+def power_law_fit(x: np.ndarray, y: np.ndarray, y_err: np.ndarray,
+                  level: float = 0.95) -> dict:
     """y = A x^beta by weighted least squares on logs: beta, its standard
-    error, A (e.g. the centre exit velocity against a: sqrt(g a) scaling
-    is beta = 1/2)."""
+    error (scaled up by sqrt(chi2/dof) where that exceeds 1), A (e.g. the
+    centre exit velocity against a: sqrt(g a) scaling is beta = 1/2);
+    chi2/dof, dof, chi2_p (the chance of a chi2 at least this large if the
+    points followed the law with their errors) and `consistent`: chi2_p at
+    least 1 - level."""
     x, y, y_err = map(np.asarray, (x, y, y_err))
     lx, ly, le = np.log(x), np.log(y), y_err / y
     w = 1.0 / le ** 2
@@ -216,8 +220,11 @@ def power_law_fit(x: np.ndarray, y: np.ndarray, y_err: np.ndarray) -> dict:
     dof = len(x) - 2
     chi2 = float(np.sum(w * resid ** 2)) / dof if dof > 0 else float("nan")
     scale = np.sqrt(max(chi2, 1.0)) if dof > 0 else 1.0
+    from scipy.stats import chi2 as chi2_distribution
+    p = float(chi2_distribution.sf(chi2 * dof, dof)) if dof > 0 else float("nan")
     return {"beta": float(coef[0]), "beta_err": float(np.sqrt(cov[0, 0]) * scale),
-            "A": float(np.exp(coef[1])), "chi2_dof": chi2}
+            "A": float(np.exp(coef[1])), "chi2_dof": chi2, "dof": dof, "chi2_p": p,
+            "consistent": bool(p >= 1 - level), "level": level}
 
 
 # ---- the bulk density -------------------------------------------------------

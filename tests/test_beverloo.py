@@ -150,6 +150,20 @@ def test_pooled_rate_and_halves():
 
 
 # ---- synthetic: the outlet profiles -------------------------------------------
+def test_a_power_law_fit_says_whether_the_points_follow_it():
+    """Points on y = 2 x^0.5 with 1% errors, scattered by those errors: the
+    fit recovers beta and holds the law (chi2 probability above 5%); the
+    same points scattered by ten times their errors reject it."""
+    rng = np.random.default_rng(11)
+    x = np.linspace(1.0, 10.0, 8)
+    err = 0.01 * 2 * np.sqrt(x)
+    fair = beverloo.power_law_fit(x, 2 * np.sqrt(x) + err * rng.standard_normal(8), err)
+    assert fair["beta"] == pytest.approx(0.5, abs=3 * fair["beta_err"])
+    assert fair["dof"] == 6 and fair["consistent"] and fair["chi2_p"] > 0.05
+    wild = beverloo.power_law_fit(x, 2 * np.sqrt(x) + 10 * err * rng.standard_normal(8), err)
+    assert not wild["consistent"] and wild["chi2_p"] < 1e-6
+
+
 def test_packing_profile_of_a_row():
     """A row of disks on y = 0, centres s apart, covers D/s of the line;
     the same row lifted by y covers 2 sqrt(R^2 - y^2)/s."""
