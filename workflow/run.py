@@ -657,11 +657,11 @@ def engine_number(text: str) -> float:
 
 def contact_model(rundir: Path) -> dict | None:
     """The numbers of the run's CONTACT MODEL line (screen.log), None when
-    it printed none."""
+    it printed none (LAMMPS's own benchmarks, the Lennard-Jones liquid)."""
     from analysis import printed
     try:
         return printed.read_printed(rundir, "CONTACT MODEL")
-    except (printed.DataError, ValueError):
+    except printed.DataError:
         return None
 
 
@@ -760,13 +760,9 @@ def overlap_peaks(rundir: Path) -> dict | None:
     monitor (overlap.txt), its tolerance, and whether it breached it (more
     than OVERLAP_SLACK overlap_tol); None for a run without a contact model
     or a monitor (LAMMPS's own benchmarks, the Lennard-Jones liquid)."""
-    from analysis import printed
     table = rundir / "overlap.txt"
-    try:
-        model = printed.read_printed(rundir, "CONTACT MODEL")
-    except printed.DataError:
-        return None
-    if not table.is_file() or "overlap_tol" not in model:
+    model = contact_model(rundir)
+    if model is None or not table.is_file() or "overlap_tol" not in model:
         return None
     rows = [line.split() for line in table.read_text().splitlines()
             if line.strip() and not line.startswith("#")]
