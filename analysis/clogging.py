@@ -16,6 +16,9 @@ import numpy as np
 from . import trajectory
 from .hopper import JAMMED
 
+KS_DRAWS = 4999     # bootstrap samples of geometric_ks's p-value
+TEST_LEVEL = 0.05   # a p-value below it rejects (avalanche_table's verdicts)
+
 
 @dataclass(frozen=True)
 class Outcome:
@@ -94,6 +97,30 @@ def avalanche_sizes(outcome: Outcome) -> np.ndarray:
     return np.diff([0] + marks)
 
 
+@dataclass(frozen=True)
+class Stretches:
+    """A stirred run's flow cut at its jams [disks]: the first avalanche
+    (from the hole's opening in the settled bed to the first jam; None if
+    it never jammed), the complete avalanches after taps (from a tap to the
+    next jam), and the unfinished stretch (after the last jam, or from the
+    opening, in a run that ended flowing: a lower bound of an avalanche;
+    None if the run ended jammed)."""
+
+    first: int | None
+    after_taps: tuple[int, ...]
+    unfinished: int | None
+
+
+def stretches(outcome: Outcome) -> Stretches:
+    """The first avalanche, the ones after taps and the unfinished stretch
+    of a stirred run. The first is kept apart: it starts from the settled
+    bed, the others from a tapped one."""
+    sizes = [int(s) for s in avalanche_sizes(outcome)]
+    last_jam = outcome.jams[-1] if outcome.jams else 0
+    return Stretches(first=sizes[0] if sizes else None, after_taps=tuple(sizes[1:]),
+                     unfinished=None if outcome.jammed else int(outcome.n_out - last_jam))
+
+
 def mean_size(sizes: np.ndarray) -> tuple[float, float]:
     """Mean avalanche size and its standard error [disks]."""
     sizes = np.asarray(sizes, dtype=float)
@@ -108,6 +135,46 @@ def survival(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     finding for silo avalanches, is a straight line on a log scale."""
     s = np.sort(np.asarray(sizes))
     return s, 1.0 - np.arange(len(s)) / len(s)
+
+
+def geometric_survival(s, mean: float) -> np.ndarray:
+    """P(size >= s) of the geometric law on 0, 1, 2, ... disks with this
+    mean [disks], the exponential law of a whole number of disks (a jam
+    equally likely at every disk out): q^s with q = mean / (1 + mean), the
+    law's maximum-likelihood fit to sizes of that mean."""
+    q = mean / (1.0 + mean)
+    return q ** np.asarray(s, dtype=float)
+
+
+def _ks_geometric(sorted_sizes: np.ndarray) -> float:
+    """The Kolmogorov-Smirnov distance between sorted whole sizes and the
+    geometric law of their own mean: both distributions are steps at whole
+    numbers, so the largest gap is at one of 0 .. the largest size."""
+    n, mean = len(sorted_sizes), sorted_sizes.mean()
+    k = np.arange(int(sorted_sizes[-1]) + 1)
+    empirical = np.searchsorted(sorted_sizes, k, side="right") / n
+    model = 1.0 - geometric_survival(k + 1, mean)
+    return float(np.abs(empirical - model).max())
+
+
+def geometric_ks(sizes, draws: int = KS_DRAWS, seed: int = 20260425) -> tuple[float, float]:
+    """Whether avalanche sizes [disks] follow a geometric law whose mean is
+    fitted to them: (the Kolmogorov-Smirnov distance, its p-value). The
+    mean is fitted, so the distance's law is not Kolmogorov's: the p-value
+    is a parametric bootstrap (Lilliefors' correction by simulation), the
+    share of `draws` samples of the fitted law, of the same size and each
+    fitted anew, at least as far from their own fit, with the observed
+    sample counted among them. A fixed seed makes it a build output."""
+    observed = np.sort(np.asarray(sizes, dtype=float))
+    if len(observed) < 2 or np.any(observed < 0) or np.any(observed != np.round(observed)):
+        raise ValueError("need two or more whole, non-negative sizes")
+    distance = _ks_geometric(observed)
+    rng = np.random.default_rng(seed)
+    success = 1.0 / (1.0 + observed.mean())    # the chance of a jam per disk out
+    samples = np.sort(rng.geometric(success, size=(draws, len(observed))) - 1.0, axis=1)
+    # a tolerance for the round-off of equal distances
+    beyond = sum(_ks_geometric(row) >= distance - 1e-12 for row in samples)
+    return distance, float((1 + beyond) / (1 + draws))
 
 
 def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
@@ -137,15 +204,51 @@ def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
 
 
 def avalanche_table(outcomes: list[Outcome]) -> dict:
-    """The avalanches of tapped runs, pooled: every size, each run's jams,
-    and the mean size with its standard error (when there are two or more)."""
-    sizes, per_run = [], []
+    """The avalanches of tapped runs [disks], pooled. The sizes the law is
+    read from are the complete avalanches after taps (avalanche_sizes):
+    their mean with its standard error, the geometric law of that mean and
+    its Kolmogorov-Smirnov test (geometric_ks), when there are two or more.
+    Apart from them: the first avalanches, from the hole's opening in the
+    settled bed, with their mean and the Mann-Whitney p-value of their
+    difference from the others (two-sided); and the unfinished stretches of
+    the runs that ended flowing, lower bounds, each with its probability
+    under the fitted law (P(size >= stretch)). Per run: its jams, disks out,
+    whether it ended jammed, and its stretches."""
+    from scipy.stats import mannwhitneyu
+    after, first, unfinished, per_run = [], [], [], []
     for outcome in outcomes:
-        s = avalanche_sizes(outcome)
-        sizes.extend(s.tolist())
+        cut = stretches(outcome)
+        after.extend(cut.after_taps)
+        first.extend([] if cut.first is None else [cut.first])
+        unfinished.extend([] if cut.unfinished is None else [cut.unfinished])
         per_run.append({"jams": list(outcome.jams), "n_out": outcome.n_out,
-                        "jammed_at_end": outcome.jammed, "avalanche_sizes": s})
-    out = {"avalanche_sizes": sizes, "stir_runs": per_run}
-    if len(sizes) >= 2:
-        out["mean_avalanche"], out["mean_avalanche_err"] = mean_size(sizes)
+                        "jammed_at_end": outcome.jammed, "first_avalanche": cut.first,
+                        "avalanches_after_taps": list(cut.after_taps),
+                        "unfinished_stretch": cut.unfinished})
+    out = {"avalanche_sizes": after, "first_avalanche_sizes": first,
+           "unfinished_stretches": unfinished, "stir_runs": per_run}
+    if len(after) >= 2:
+        mean, out["mean_avalanche_err"] = mean_size(after)
+        out["mean_avalanche"] = mean
+        out["ks_distance"], out["ks_p"] = geometric_ks(after)
+        out["ks_draws"] = KS_DRAWS
+        # the law's expected count of avalanches smaller than the smallest seen
+        out["smallest_avalanche"] = int(min(after))
+        out["expected_below_smallest"] = float(
+            len(after) * (1.0 - geometric_survival(min(after), mean)))
+        out["unfinished_probability"] = [float(geometric_survival(u, mean))
+                                         for u in unfinished]
+        out["test_level"] = TEST_LEVEL
+        out["geometric_rejected"] = out["ks_p"] < TEST_LEVEL
+        # every unfinished stretch beyond every avalanche, and each unlikely
+        # under the law: the chance of a jam per disk out falls late in a run
+        out["jam_rate_falls"] = bool(unfinished) and (
+            min(unfinished) > max(after)
+            and max(out["unfinished_probability"]) < TEST_LEVEL)
+    if len(first) >= 2:
+        out["mean_first_avalanche"], out["mean_first_avalanche_err"] = mean_size(first)
+        if len(after) >= 2:
+            out["first_vs_after_p"] = float(mannwhitneyu(first, after,
+                                                         alternative="two-sided").pvalue)
+            out["first_differs"] = out["first_vs_after_p"] < TEST_LEVEL
     return out

@@ -7,7 +7,9 @@ if its flow stopped before n_stop disks were out: the count depends on that
 cut-off, since a hole has no sharp clogging transition, Thomas and Durian,
 PRL 114, 178001, 2015), with the jamming probability's 95% Wilson interval;
 and `tapped/SEED`, runs tapped after each jam (n_stirs > 0), whose
-avalanche sizes (disks out between two jams) are pooled.
+avalanches (disks out between two jams) are pooled: those after a tap
+apart from the first, from the hole's opening, and from the unfinished
+last stretch of a run that ends flowing.
 """
 from __future__ import annotations
 
@@ -58,22 +60,49 @@ def draw_jams(ax_p, data: dict) -> None:
 
 
 def draw_avalanches(ax_s, data: dict) -> None:
-    sizes = data["avalanche_sizes"]
+    sizes, first = data["avalanche_sizes"], data["first_avalanche_sizes"]
     if len(sizes) >= 2:
         mean, err = data["mean_avalanche"], data["mean_avalanche_err"]
         s, P = clogging.survival(sizes)
-        ax_s.semilogy(s, P, "o", color="k", label=f"{len(sizes)} avalanches")
-        grid = np.linspace(0, s.max(), 100)
-        ax_s.semilogy(grid, np.exp(-grid / mean), color="0.4",
-                      label=f"exponential, mean {mean:.1f} +- {err:.1f}")
-        ax_s.legend()
-        cut = sum(not r["jammed_at_end"] for r in data["stir_runs"])
-        ax_s.set_title(f"tapped after each jam: a = {data['stir_a_over_D']:g} D, "
-                       f"mu = {data['stir_mu']:g}, {len(data['stir_runs'])} runs"
-                       + (f";\n{cut} end flowing: their last avalanche, cut off, is left out"
-                          if cut else ""), fontsize=9)
+        ax_s.semilogy(s, P, "o", color="k", label=f"{len(sizes)} avalanches after a tap")
+        grid = np.arange(0, s.max() + 1)
+        ax_s.semilogy(grid, clogging.geometric_survival(grid, mean), color="0.4",
+                      label=f"geometric law of their mean {mean:.1f} +- {err:.1f};\n"
+                            f"Kolmogorov-Smirnov p = {data['ks_p']:.2g} (bootstrap)")
+    if len(first) >= 2:
+        s, P = clogging.survival(first)
+        ax_s.semilogy(s, P, "s", mfc="none", color="tab:purple",
+                      label=f"{len(first)} first avalanches (from the opening)")
+    ax_s.legend(fontsize=8)
+    ax_s.set_title(f"tapped after each jam: a = {data['stir_a_over_D']:g} D, "
+                   f"mu = {data['stir_mu']:g}, {len(data['stir_runs'])} runs", fontsize=9)
     ax_s.set_xlabel("avalanche size s [disks]")
     ax_s.set_ylabel("P(size >= s)")
+
+
+def draw_order(ax_o, data: dict) -> None:
+    """Each run's stretches in their order: the first avalanche, those after
+    each tap, and the unfinished last stretch (a lower bound, triangle)."""
+    for k, run in enumerate(data["stir_runs"]):
+        shift = 0.3 * (k / max(len(data["stir_runs"]) - 1, 1) - 0.5)
+        done = ([run["first_avalanche"]] if run["first_avalanche"] is not None else []) \
+            + run["avalanches_after_taps"]
+        order = np.arange(1, len(done) + 1) + shift
+        ax_o.plot(order, done, "o-", color="0.5", ms=4, lw=0.6)
+        if run["unfinished_stretch"] is not None:
+            ax_o.plot(len(done) + 1 + shift, run["unfinished_stretch"], "^", color="tab:red",
+                      ms=6)
+    ax_o.plot([], [], "o-", color="0.5", ms=4, lw=0.6, label="avalanche (ended by a jam)")
+    ax_o.plot([], [], "^", color="tab:red", ms=6,
+              label="unfinished: the run ended flowing (at least)")
+    flowing = sum(not run["jammed_at_end"] for run in data["stir_runs"])
+    if data.get("unfinished_probability"):
+        ax_o.set_title(f"{flowing} of {len(data['stir_runs'])} runs end flowing; under the "
+                       "geometric law each unfinished stretch\nis at most "
+                       f"{max(data['unfinished_probability']):.2g} likely", fontsize=9)
+    ax_o.set_xlabel("place in the run (1: from the opening; k: after tap k - 1)")
+    ax_o.set_ylabel("disks out [disks]")
+    ax_o.legend(fontsize=8)
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
@@ -89,9 +118,11 @@ def main(stem: str, runs: dict, facts: dict) -> None:
         data.update({"stir_a_over_D": trajectory.read_printed(tapped[0],
                                                               "HOPPER PARAMETERS")["a"],
                      "stir_mu": trajectory.read_printed(tapped[0], "CONTACT MODEL")["mu"]})
-    fig, (ax_p, ax_s) = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
+    fig, (ax_p, ax_s, ax_o) = plt.subplots(1, 3, figsize=(17, 4.8), layout="constrained")
     draw_jams(ax_p, data)
-    draw_avalanches(ax_s, data)
+    if tapped:
+        draw_avalanches(ax_s, data)
+        draw_order(ax_o, data)
     data["engines"] = figio.engines(records)
     fig.suptitle("Clogging of the hole: jamming probability and avalanches", fontsize=11)
     figio.save(fig, stem, data)

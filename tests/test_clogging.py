@@ -80,6 +80,73 @@ def test_exponential_sizes_give_a_straight_survival():
     assert slope == pytest.approx(-1 / 30.5, rel=0.1)
 
 
+def test_a_runs_flow_is_cut_into_first_after_taps_and_unfinished():
+    """The first avalanche (from the opening), those after taps, and the
+    unfinished stretch of a run that ends flowing (a lower bound): jams at
+    5, 64 and 90 of a run that ran out of time at 300 out; the same ending
+    jammed at 132; a jam at the opening, then 336 out without another; a
+    run that never jammed."""
+    ran_out = clogging.stretches(clogging.Outcome(False, 300, 6.0, (5, 64, 90)))
+    assert (ran_out.first, ran_out.after_taps, ran_out.unfinished) == (5, (59, 26), 210)
+    jammed = clogging.stretches(clogging.Outcome(True, 132, 4.0, (5, 64, 90)))
+    assert (jammed.first, jammed.after_taps, jammed.unfinished) == (5, (59, 26, 42), None)
+    at_once = clogging.stretches(clogging.Outcome(False, 336, 6.0, (0,)))
+    assert (at_once.first, at_once.after_taps, at_once.unfinished) == (0, (), 336)
+    never = clogging.stretches(clogging.Outcome(False, 100, 3.0, ()))
+    assert (never.first, never.after_taps, never.unfinished) == (None, (), 100)
+
+
+def test_the_geometric_law_of_a_mean():
+    """Mean 3 disks: a jam at each disk out with chance 1/4, P(size >= s) =
+    0.75^s; sizes drawn from it have that survival within 3 sigma."""
+    assert clogging.geometric_survival([0, 1, 2], 3.0) == pytest.approx([1.0, 0.75, 0.5625])
+    rng = np.random.default_rng(3)
+    sizes = rng.geometric(0.25, 20000) - 1
+    for s in (1, 4, 10):
+        P = clogging.geometric_survival(s, 3.0)
+        assert np.mean(sizes >= s) == pytest.approx(P, abs=3 * np.sqrt(P * (1 - P) / 20000))
+
+
+def test_the_geometric_test_keeps_its_level_and_rejects_a_dearth_of_small_avalanches():
+    """Its p-value is read with the mean fitted to each sample: over 300
+    geometric samples of 30 sizes (mean 20) it falls below 0.05 in about 5%
+    of them (within the binomial's 3 sigma; Kolmogorov's own law, for a law
+    given in advance, would reject almost never). Sizes with no small
+    avalanches, 20 to 50 disks, are rejected; so are equal sizes."""
+    rng = np.random.default_rng(11)
+    rejected = [clogging.geometric_ks(rng.geometric(1 / 21, 30) - 1, draws=199,
+                                      seed=int(k))[1] < 0.05 for k in range(300)]
+    assert np.mean(rejected) == pytest.approx(0.05, abs=3 * np.sqrt(0.05 * 0.95 / 300))
+    assert clogging.geometric_ks(rng.integers(20, 51, 40))[1] < 0.01
+    assert clogging.geometric_ks([30] * 40)[1] < 0.01
+    with pytest.raises(ValueError, match="whole"):
+        clogging.geometric_ks([1.5, 2.0])
+
+
+def test_the_avalanche_table_keeps_first_avalanches_and_unfinished_stretches_apart():
+    """Three tapped runs: first avalanches of 2, 3 and 4 disks, then
+    avalanches of 30-60 after taps, each run ending flowing after 400 more
+    (or ending jammed): the first differ from the rest, the mean is taken
+    over those after taps only, and the unfinished stretches, far beyond
+    them and each unlikely under their law, say that the chance of a jam
+    falls in a run's last stretch; with short unfinished stretches it is
+    not said."""
+    runs = [clogging.Outcome(False, 492, 6.0, (2, 32, 92)),
+            clogging.Outcome(False, 548, 6.0, (3, 43, 98, 148)),
+            clogging.Outcome(True, 148, 6.0, (4, 39, 84))]
+    table = clogging.avalanche_table(runs)
+    assert table["first_avalanche_sizes"] == [2, 3, 4]
+    assert table["avalanche_sizes"] == [30, 60, 40, 55, 50, 35, 45, 64]
+    assert table["unfinished_stretches"] == [400, 400]
+    assert table["mean_avalanche"] == pytest.approx(np.mean([30, 60, 40, 55, 50, 35, 45, 64]))
+    assert table["first_differs"] and table["jam_rate_falls"]
+    assert table["unfinished_probability"][0] == pytest.approx(
+        clogging.geometric_survival(400, table["mean_avalanche"]))
+    short = clogging.avalanche_table([clogging.Outcome(False, 130, 6.0, (2, 32, 92)),
+                                      clogging.Outcome(False, 160, 6.0, (3, 43, 98, 148))])
+    assert short["unfinished_stretches"] == [38, 12] and not short["jam_rate_falls"]
+
+
 def test_hole_jams_counts_per_hole_with_wilson_intervals():
     """Fig 4's table (clogging.hole_jams): per hole, k jammed of n with the
     Wilson interval, the disks out of each run and n_stop."""

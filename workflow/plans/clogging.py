@@ -41,13 +41,13 @@ def plan(settings: dict) -> list[Plan]:
     out += [member(s, {**TAPPED, "a": settings["stir_hole"], "mu": settings["stir_mu"],
                        "mu_wall": settings["stir_mu"], "n_stirs": settings["stir_max"]},
                    f"tapped/{s}")
-            for s in seeds[:settings["stir_seeds"]]]
+            for s in primes(settings["stir_seeds"])]
     return out
 
 
 FIGURE = Figure("clogging", "studies", plan, script="scripts.clogging", settings={
     "holes": (2.0, 3.0, 4.0, 5.0, 6.0, 7.0), "models": tuple(models.MODELS), "seeds": 20,
-    "stir_hole": 3.0, "stir_mu": 0.5, "stir_seeds": 2, "stir_max": 12},
+    "stir_hole": 3.0, "stir_mu": 0.5, "stir_seeds": 10, "stir_max": 12},
     expands={"holes": ("a",), "models": ("mu", "mu_wall", "e_t"), "seeds": ("bed.seed",),
              "stir_hole": ("a",), "stir_mu": ("mu", "mu_wall"), "stir_max": ("n_stirs",)},
     limits={"seeds": 1000, "stir_seeds": 1000},
