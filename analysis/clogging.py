@@ -23,13 +23,15 @@ TEST_LEVEL = 0.05   # a p-value below it rejects (avalanche_table's verdicts)
 @dataclass(frozen=True)
 class Outcome:
     """One discharge run: jammed (the flow stopped for good), the disks out
-    at its end, the time it ended, and the disks out at each jam before
-    the last (stirred runs)."""
+    at its end, the time it ended, the disks out at each jam before the
+    last (stirred runs), and the disks still in the box at its end (None:
+    not known)."""
 
     jammed: bool
     n_out: int
     t: float
     jams: tuple[int, ...]
+    n_in: int | None = None
 
 
 def read_outcome(rundir: str | Path) -> Outcome:
@@ -37,7 +39,8 @@ def read_outcome(rundir: str | Path) -> Outcome:
     trajectory.read_run(rundir)  # refuses an unfinished run
     result = trajectory.read_printed(rundir, "HOPPER RESULT")
     jams = tuple(int(j["n_out"]) for j in trajectory.read_printed_all(rundir, "HOPPER JAM"))
-    return Outcome(int(result["ended"]) == JAMMED, int(result["n_out"]), result["t"], jams)
+    return Outcome(int(result["ended"]) == JAMMED, int(result["n_out"]), result["t"], jams,
+                   int(result["n_in"]))
 
 
 def jammed_before(outcomes: list[Outcome], n_limit: int) -> np.ndarray:
@@ -203,6 +206,40 @@ def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
     return data
 
 
+def fill_test(outcomes: list[Outcome], mean: float) -> dict:
+    """Whether the fill alone could end the jams of tapped runs [disks]: a
+    chance of a jam per disk out set by the disks in the box alone, nil
+    below some fill and constant above it (the geometric law of `mean`,
+    the avalanches after taps). Jams were seen down to the emptiest jam's
+    fill, so that threshold is no higher; above it the unfinished stretches
+    passed `passed_above_emptiest_jam` disks without a jam, where the law
+    expects `expected_jams_there`, and Poisson's chance of none is
+    `p_no_jam_there`. Beside it, the disks in the box when each unfinished
+    stretch began and the taps before it, and the disks in the box at
+    every jam."""
+    started, taps, at_jams, passed = [], [], [], 0
+    for o in outcomes:
+        n_disks = o.n_out + o.n_in
+        at_jams.extend(n_disks - j for j in o.jams)
+        if o.jammed:
+            at_jams.append(n_disks - o.n_out)
+    emptiest = min(at_jams) if at_jams else None
+    for o in outcomes:
+        if o.jammed:
+            continue
+        n_disks, last = o.n_out + o.n_in, (o.jams[-1] if o.jams else 0)
+        started.append(n_disks - last)
+        taps.append(len(o.jams))
+        if emptiest is not None:
+            passed += max(0, min(o.n_out - last, n_disks - last - emptiest))
+    expected = passed / (1.0 + mean)        # the law's chance of a jam per disk out
+    return {"unfinished_started_with": started, "taps_before_unfinished": taps,
+            "disks_in_box_at_jams": at_jams, "emptiest_jam": emptiest,
+            "passed_above_emptiest_jam": passed, "expected_jams_there": expected,
+            "p_no_jam_there": float(np.exp(-expected)),
+            "fill_alone_rejected": bool(np.exp(-expected) < TEST_LEVEL)}
+
+
 def avalanche_table(outcomes: list[Outcome]) -> dict:
     """The avalanches of tapped runs [disks], pooled. The sizes the law is
     read from are the complete avalanches after taps (avalanche_sizes):
@@ -245,6 +282,8 @@ def avalanche_table(outcomes: list[Outcome]) -> dict:
         out["jam_rate_falls"] = bool(unfinished) and (
             min(unfinished) > max(after)
             and max(out["unfinished_probability"]) < TEST_LEVEL)
+    if len(after) >= 2 and unfinished and all(o.n_in is not None for o in outcomes):
+        out |= fill_test(outcomes, out["mean_avalanche"])
     if len(first) >= 2:
         out["mean_first_avalanche"], out["mean_first_avalanche_err"] = mean_size(first)
         if len(after) >= 2:

@@ -147,6 +147,29 @@ def test_the_avalanche_table_keeps_first_avalanches_and_unfinished_stretches_apa
     assert short["unfinished_stretches"] == [38, 12] and not short["jam_rate_falls"]
 
 
+def test_a_fill_threshold_is_ruled_out_by_long_stretches_in_a_full_box():
+    """Boxes of 400 disks. The emptiest jam comes with 300 disks in the box
+    (a run jammed at 100 out): a run that jams at its opening and then
+    flows 350 disks passes 100 of them above that fill without a jam, and
+    one whose last jam is at 120 passes none there; at a mean avalanche of
+    24 the law expects 100 / 25 = 4 jams: Poisson's chance of none e^-4,
+    below the level. With a stretch that starts at the emptiest jam's
+    fill alone, nothing is passed above it and nothing is ruled out."""
+    runs = [clogging.Outcome(False, 350, 6.0, (0,), 50),
+            clogging.Outcome(False, 300, 6.0, (40, 100), 100),
+            clogging.Outcome(True, 100, 3.0, (30,), 300)]
+    table = clogging.fill_test(runs, 24.0)
+    assert table["emptiest_jam"] == 300
+    assert table["unfinished_started_with"] == [400, 300]
+    assert table["taps_before_unfinished"] == [1, 2]
+    assert table["passed_above_emptiest_jam"] == 100
+    assert table["expected_jams_there"] == pytest.approx(4.0)
+    assert table["p_no_jam_there"] == pytest.approx(np.exp(-4.0))
+    assert table["fill_alone_rejected"]
+    alone = clogging.fill_test(runs[1:], 24.0)
+    assert alone["passed_above_emptiest_jam"] == 0 and not alone["fill_alone_rejected"]
+
+
 def test_hole_jams_counts_per_hole_with_wilson_intervals():
     """Fig 4's table (clogging.hole_jams): per hole, k jammed of n with the
     Wilson interval, the disks out of each run and n_stop."""
