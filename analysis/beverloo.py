@@ -28,6 +28,7 @@ import numpy as np
 
 from .results import coverage_factor
 from .settling import read_columns
+from .structure import close_packing_density
 from .trajectory import DataError, TextDump, read_text_dump
 
 
@@ -254,7 +255,11 @@ def fit_beverloo(a_over_D, W, W_err, n_b, g: float, D: float,
     weighted by W_err (sigma=W_err, absolute_sigma=True): C, k and the
     exponent free, or the exponent fixed (e.g. 1.5). Returns each
     parameter with its standard error (the exponent's error is 0 when
-    fixed), the covariance, chi^2 per degree of freedom and the
+    fixed), scaled up by sqrt(chi^2/dof) where that exceeds 1 (the points
+    scatter beyond their errors: the errors alone would understate the
+    parameters'; `error_scale`), the covariance (scaled alike), chi^2 per
+    degree of freedom, dof, chi2_p (the chance of a chi^2 at least this
+    large if the points followed the law with their errors) and the
     residuals (W - fit) / W_err. k is bounded below min(a)."""
     from scipy.optimize import curve_fit
 
@@ -280,16 +285,21 @@ def fit_beverloo(a_over_D, W, W_err, n_b, g: float, D: float,
             raise ValueError("a fixed-exponent fit needs at least 3 holes")
     popt, pcov = curve_fit(model, a, W, p0=p0, sigma=W_err, absolute_sigma=True,
                            bounds=bounds, maxfev=20000)
-    perr = np.sqrt(np.diag(pcov))
+    from scipy.stats import chi2 as chi2_distribution
     resid = (W - model(a, *popt)) / W_err
     dof = len(a) - len(popt)
+    chi2 = float(np.sum(resid ** 2) / dof) if dof > 0 else float("nan")
+    error_scale = float(np.sqrt(max(chi2, 1.0))) if dof > 0 else 1.0
+    pcov = pcov * error_scale ** 2
+    perr = np.sqrt(np.diag(pcov))
     out = {"C": float(popt[0]), "C_err": float(perr[0]),
            "k": float(popt[1]), "k_err": float(perr[1]),
            "exponent": float(popt[2]) if exponent is None else float(exponent),
            "exponent_err": float(perr[2]) if exponent is None else 0.0,
            "exponent_free": exponent is None,
-           "cov": pcov, "chi2_dof": float(np.sum(resid ** 2) / dof) if dof > 0
-           else float("nan"), "dof": dof, "residuals": resid}
+           "cov": pcov, "chi2_dof": chi2, "dof": dof, "error_scale": error_scale,
+           "chi2_p": float(chi2_distribution.sf(chi2 * dof, dof)) if dof > 0
+           else float("nan"), "residuals": resid}
     return out
 
 
@@ -466,7 +476,9 @@ def t_skip(run: SiloRun, scale: float = SKIP_SCALE) -> float:
 def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
     """One hole: rates pooled over its runs (seeds), profiles averaged, the
     bulk density, the peak overlaps [D]; each run's window halves and
-    blocking curve, to judge that it was steady."""
+    blocking curve, to judge that it was steady, and the seeds whose halves
+    differ (unsteady_runs); the window's start and, beside it, the start-up
+    3 sqrt(A/g) before the cap at half the run (t_skip)."""
     skips = [t_skip(r, scale) for r in runs]
     rows = [run_summary(r, t0, N_BLOCKS) for r, t0 in zip(runs, skips)]
     pooled = pooled_flow_rate([r.exits.t for r in runs],
@@ -477,7 +489,7 @@ def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
     ve = np.array([row["v_profile_over_sqrt_gA_err"] for row in rows])
     v0 = np.array([row["v0"] for row in rows])
     v0e = np.array([row["v0_err"] for row in rows])
-    return {
+    summary = {
         "a_over_D": runs[0].a, "N": [r.N for r in runs], "n_runs": len(runs),
         "width_over_D": float(runs[0].scene["width"]),
         "seeds": [int(r.scene["seed"]) for r in runs],
@@ -489,6 +501,8 @@ def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
         "blocking": [blocking_curve(r.exits.t, t0, r.t_end) for r, t0 in zip(runs, skips)],
         "n_b": float(np.mean(nb)),
         "phi_b": float(np.mean(nb) * np.pi * (0.5 * runs[0].model["D"]) ** 2),
+        # 1 for the triangular crystal at contact
+        "n_b_over_close_packed": float(np.mean(nb) / close_packing_density(runs[0].model["D"])),
         "xi": rows[0]["xi"],
         "v_profile_over_sqrt_gA": np.nanmean(v, axis=0),
         "v_profile_over_sqrt_gA_err": np.sqrt(np.nansum(ve ** 2, axis=0)) / len(rows),
@@ -504,7 +518,12 @@ def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
         "peak_overlap_disk_wall_over_D": max(row["peak_overlap_disk_wall_over_D"]
                                              for row in rows),
         "t_skip": [row["t_skip"] for row in rows], "t_end": [row["t_end"] for row in rows],
+        "t_skip_uncapped": [scale * float(np.sqrt(r.a * r.model["D"] / r.model["g"]))
+                            for r in runs],
     }
+    summary["rate_error"] = rate_error(summary)
+    summary["unsteady_seeds"] = unsteady_runs(summary)
+    return summary
 
 
 def fit_or_none(a, W, W_err, n_b, g, D, exponent):
@@ -516,20 +535,47 @@ def fit_or_none(a, W, W_err, n_b, g, D, exponent):
         return None
 
 
+def rate_error(hole: dict) -> float:
+    """A hole's flow-rate error [disks/T]: the larger of its blocked-window
+    error and its seeds' scatter (W_err, W_err_over_runs), the one the
+    data support."""
+    return float(max(hole["W_err"], hole.get("W_err_over_runs", 0.0)))
+
+
+def unsteady_runs(hole: dict, level: float = 0.95) -> list[int]:
+    """The seeds of a hole's runs whose steady window's two halves differ in
+    rate beyond their `level` interval (`hole_summary`'s halves): runs whose
+    window may hold part of a transient."""
+    z = coverage_factor(level)
+    return [seed for seed, h in zip(hole["seeds"], hole["halves"])
+            if abs(h["diff"]) > z * h["diff_err"]]
+
+
 def law(holes: list[dict], g: float, D: float) -> dict:
     """The Beverloo law over the holes' summaries: one bulk density (the
     mean over the holes: it differs between holes by less than its
-    scatter), the fits with the exponent free and at 3/2, the linearised
-    form, and v0 ~ A^beta."""
+    scatter), each hole weighed by its rate_error; the fits with the
+    exponent free and at 3/2, each free fit again without each hole in
+    turn (`free_without`: how much one hole decides the exponent), the
+    linearised form, and v0 ~ A^beta."""
     a = np.array([h["a_over_D"] for h in holes])
     W = np.array([h["W"] for h in holes])
-    W_err = np.array([h["W_err"] for h in holes])
+    W_err = np.array([rate_error(h) for h in holes])
     n_b = float(np.mean([h["n_b"] for h in holes]))
     v0 = np.array([h["v0"] for h in holes])
     v0_err = np.array([h["v0_err"] for h in holes])
+    without = []
+    for k in range(len(a)) if len(a) >= 5 else []:
+        keep = np.arange(len(a)) != k
+        f = fit_or_none(a[keep], W[keep], W_err[keep], n_b, g, D, None)
+        if f is not None:
+            without.append({"a_left_out": float(a[k]), "exponent": f["exponent"],
+                            "exponent_err": f["exponent_err"], "k": f["k"],
+                            "k_err": f["k_err"], "chi2_dof": f["chi2_dof"]})
     return {"a": a, "W": W, "W_err": W_err, "n_b": n_b, "v0": v0, "v0_err": v0_err,
             "free": fit_or_none(a, W, W_err, n_b, g, D, None),
             "fixed": fit_or_none(a, W, W_err, n_b, g, D, 1.5),
+            "free_without": without,
             "linearised": linearised(a, W, W_err, n_b, g, D) if len(a) >= 2 else None,
             "velocity_scaling": (power_law_fit(a * D, v0, v0_err)
                                  if len(a) >= 3 and np.all(np.isfinite(v0)) else None)}
@@ -550,7 +596,7 @@ def rate_ratios(baseline: list[dict], control: list[dict], level: float = 0.95) 
         b = by_a.get(c["a_over_D"])
         if b is None:
             continue
-        b_err = max(b["W_err"], b.get("W_err_over_runs", 0.0))
+        b_err = rate_error(b)
         r = c["W"] / b["W"]
         r_err = r * float(np.hypot(c["W_err"] / c["W"], b_err / b["W"]))
         out.append({"a_over_D": c["a_over_D"], "W_baseline": b["W"], "W_baseline_err": b_err,

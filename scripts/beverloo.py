@@ -137,6 +137,7 @@ def result(fit: dict, holes: list[dict], by_hole: dict, first) -> dict:
         "k": best.get("k"), "k_err": best.get("k_err"),
         "exponent": best.get("exponent"), "exponent_err": best.get("exponent_err"),
         "fit_free_exponent": fit["free"], "fit_exponent_3_2": fit["fixed"],
+        "fit_free_exponent_without": fit["free_without"],
         "linearised": fit["linearised"], "velocity_scaling": fit["velocity_scaling"],
         "n_b": fit["n_b"], "holes": holes, "skip_scale": beverloo.SKIP_SCALE,
         "n_blocks": beverloo.N_BLOCKS,

@@ -86,6 +86,61 @@ def test_fixed_exponent_fit():
         assert right["exponent"] == pytest.approx(1.0, abs=4 * right["exponent_err"])
 
 
+def test_errors_scale_with_a_scatter_beyond_the_error_bars():
+    """Points scattered three times as far as their stated errors: the
+    errors are scaled up by sqrt(chi^2/dof), and with them the pulls of C,
+    k and the exponent over 200 realisations have a width near 1 (0.75 to
+    1.3), where the stated errors alone give about 3 (above 2). The width is
+    the median |pull| over its normal value 0.674: a scale read from 4
+    degrees of freedom makes the pulls Student's t on 4, whose tails
+    inflate a standard deviation. With the scatter as stated the scale
+    stays near 1."""
+    rng = np.random.default_rng(17)
+    truth = {"C": 0.9, "k": 1.3, "exponent": 1.5}
+    pulls = {q: [] for q in truth}
+    unscaled = {q: [] for q in truth}
+    for _ in range(200):
+        W, err = synthetic(rng, rel_noise=0.06)
+        fit = beverloo.fit_beverloo(HOLES, W, err / 3.0, N_B, G, D)
+        assert fit["error_scale"] == pytest.approx(np.sqrt(max(fit["chi2_dof"], 1.0)))
+        for q, true in truth.items():
+            pulls[q].append((fit[q] - true) / fit[f"{q}_err"])
+            unscaled[q].append(pulls[q][-1] * fit["error_scale"])
+    for q in truth:
+        width = np.median(np.abs(pulls[q])) / 0.674
+        assert 0.75 < width < 1.3, (q, width)
+        assert np.median(np.abs(unscaled[q])) / 0.674 > 2.0, q
+    W, err = synthetic(rng)
+    assert beverloo.fit_beverloo(HOLES, W, err, N_B, G, D)["error_scale"] < 2.0
+
+
+def test_a_holes_error_is_the_larger_and_unsteady_runs_are_named():
+    """rate_error takes the larger of the blocked-window error and the seeds'
+    scatter; unsteady_runs names the seeds whose window halves differ beyond
+    their 95% interval (2.5 errors apart, not 1.5)."""
+    hole = {"W_err": 3.0, "W_err_over_runs": 5.0, "seeds": [11, 13],
+            "halves": [{"diff": 25.0, "diff_err": 10.0}, {"diff": -15.0, "diff_err": 10.0}]}
+    assert beverloo.rate_error(hole) == 5.0
+    assert beverloo.rate_error({"W_err": 3.0}) == 3.0
+    assert beverloo.unsteady_runs(hole) == [11]
+
+
+def test_the_law_is_fitted_again_without_each_hole():
+    """Six holes on the 3/2 law but the widest, whose rate is 20% low: the
+    free fit's exponent falls below 3/2, and without the widest hole it is
+    3/2 again within two errors; one entry per hole left out."""
+    a = np.array([5.0, 7.0, 10.0, 14.0, 20.0, 30.0])
+    W = beverloo.beverloo(a, 0.9, 1.0, 1.5, N_B, G, D)
+    W[-1] *= 0.8
+    holes = [{"a_over_D": x, "W": w, "W_err": 0.01 * w, "n_b": N_B, "v0": 1.0, "v0_err": 0.01}
+             for x, w in zip(a, W)]
+    law = beverloo.law(holes, G, D)
+    assert law["free"]["exponent"] < 1.5 - 2 * law["free"]["exponent_err"]
+    assert [w["a_left_out"] for w in law["free_without"]] == list(a)
+    last = law["free_without"][-1]
+    assert abs(last["exponent"] - 1.5) < 2 * last["exponent_err"]
+
+
 def test_linearised_beverloo():
     """W^(2/3) is a straight line in a under the 3/2 law: its slope and
     intercept give C and k."""

@@ -7,7 +7,12 @@ import numpy as np
 
 from workflow.figures import Figure, Plan
 
-T_RUN = {5: 1.75, 7: 1.1, 10: 0.75, 14: 0.6, 20: 0.55, 30: 0.55}
+# the widest holes run long enough that their start-up, 3 sqrt(A/g)
+# (analysis.beverloo.t_skip), ends before half the run, so that the
+# steady window is no shorter than the start-up (at 0.6, 0.55 and 0.55 the
+# cap at half the run cut it short, and the window's halves differed by up
+# to 5 standard errors)
+T_RUN = {5: 1.75, 7: 1.1, 10: 0.75, 14: 0.7, 20: 0.75, 30: 0.9}
 SILO = {"N": 20000, "width": 80}
 LATTICE_GAP = 0.01          # decks/silo.in's default: rows of disks 1.01 D apart
 
