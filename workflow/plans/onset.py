@@ -13,7 +13,9 @@ A_D_PATH = 0.1
 GAMMA = (0.5,) + tuple(round(0.8 + 0.1 * k, 1) for k in range(13)) + (4, 8)
 GAMMA_HIGH = (32, 128)       # fixed A only: on to omega tau_c ~ 1
 KT_START = 0.1
-RUN = {"H": 1.5, "t_run": 1, "kT_start": KT_START}
+# the last 0.02 tau's contacts are dumped, so that omega tau_c reads the
+# collisions themselves (analysis.vibration.window_collision_rate), as fig 7's
+RUN = {"H": 1.5, "t_run": 1, "kT_start": KT_START, "contacts_window": 0.02}
 FLOORS = ("moving", "stationary")
 
 
