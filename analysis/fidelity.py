@@ -180,34 +180,52 @@ def rows(ours: dict, diameters: list[float]) -> list[dict]:
     return out
 
 
+def least_dof(parts: list[tuple[float, int]]) -> int | None:
+    """The degrees of freedom to read a sum of errors [(standard error, its
+    degrees of freedom)] with: the fewest among its terms. Conservative on
+    purpose: a scene's numbers can share runs (a vibrated regime's
+    temperature, rate and expansion come from the same beds), so the terms
+    are not independent and Welch-Satterthwaite's count, which assumes
+    they are, would overstate them. An error of dof 0 or less (one run's
+    own, from its many blocks) counts as known; None (the normal
+    quantile) when every error is known."""
+    counted = [d for _, d in parts if d > 0]
+    return min(counted) if counted else None
+
+
 def group_fits(table: list[dict], diameters: list[float], level: float = 0.95) -> dict:
     """Per scene (paper.GROUPS): the mean |ours / paper - 1| of its numbers
     at each D with its standard error (each number's error over |paper|,
     added in quadrature over the numbers, which rest on separate runs), the
     D where it is least, whether that D is resolved (its mean below every
-    other D's by more than the normal `level` interval of the difference,
-    the D's runs being separate), and the numbers whose own nearest D is
-    that one. Dimensionless."""
-    z = results.coverage_factor(level)
+    other D's by more than the `level` interval of the difference: Student's
+    t on least_dof of the errors, each number's counting its seeds' n - 1,
+    as the rows' own intervals do, and a one-run error, the run's own, as
+    known; `resolved_dof`), and the numbers whose own nearest D is that
+    one. Dimensionless."""
     by_name = {r["number"]: r for r in table}
     out = {}
     for scene, names in paper.GROUPS.items():
         mine = [by_name[n] for n in names if n in by_name]
         if not mine:
             continue
-        dev, err = {}, {}
+        dev, err, parts = {}, {}, {}
         for D in diameters:
             key = f"{D:g}"
             ok = [r for r in mine if np.isfinite(r["ratio_to_paper"][key])]
             dev[key] = float(np.mean([abs(r["ratio_to_paper"][key] - 1) for r in ok])) if ok \
                 else float("nan")
-            err[key] = float(np.sqrt(sum((r["ours"][key]["error"] / abs(r["paper"])) ** 2
-                                         for r in ok)) / len(ok)) if ok else float("nan")
+            # each number's share of the mean's error, with its degrees of freedom
+            parts[key] = [(r["ours"][key]["error"] / abs(r["paper"]) / len(ok),
+                           len(r["ours"][key]["runs"]) - 1) for r in ok]
+            err[key] = float(np.sqrt(sum(c * c for c, _ in parts[key]))) if ok \
+                else float("nan")
         best = min(dev, key=lambda k: dev[k] if np.isfinite(dev[k]) else np.inf)
-        resolved = all(dev[k] - dev[best] > z * np.hypot(err[k], err[best])
-                       for k in dev if k != best)
+        dofs = {k: least_dof(parts[k] + parts[best]) for k in dev if k != best}
+        resolved = all(dev[k] - dev[best] > results.coverage_factor(level, dofs[k])
+                       * np.hypot(err[k], err[best]) for k in dofs)
         out[scene] = {"numbers": [r["number"] for r in mine], "mean_abs_deviation": dev,
                       "mean_abs_deviation_err": err, "best_D": float(best),
-                      "best_D_resolved": bool(resolved),
+                      "best_D_resolved": bool(resolved), "resolved_dof": dofs,
                       "agreeing": [r["number"] for r in mine if f"{r['best_D']:g}" == best]}
     return out

@@ -57,6 +57,38 @@ def test_a_scenes_best_D_carries_its_error_and_resolution():
     assert g["best_D"] == 0.03 and not g["best_D_resolved"]
 
 
+def test_a_sum_of_errors_is_read_on_its_fewest_degrees_of_freedom():
+    """Terms of 4 and 1 degrees: 1; a known error (dof 0: a run's own)
+    counts for none; all known gives None (the normal quantile)."""
+    assert fidelity.least_dof([(3.0, 4), (1.0, 1)]) == 1
+    assert fidelity.least_dof([(1.0, 0), (1.0, 3)]) == 3
+    assert fidelity.least_dof([(1.0, 0)]) is None
+
+
+def test_a_scenes_best_D_from_two_seeds_needs_students_t():
+    """A gap between two D's that the normal interval resolves and Student's
+    t on one degree of freedom (two seeds a number) does not: the scene's
+    best D is not resolved. The same errors from one run each (a run's own
+    error, known) resolve it."""
+    from analysis import results
+    names = paper.GROUPS["settling"]
+    table = paper.table()
+    n = len(names)
+    gap = 0.18
+    # the difference's error, between the normal and the t factor
+    diff_err = gap / (0.5 * (results.coverage_factor(0.95) + results.coverage_factor(0.95, 1)))
+    e = diff_err * (n / 2) ** 0.5             # each number's relative error
+    for runs in ([0, 0], [0]):
+        ours = {key: {0.02: {"value": table[key][0] * (1 + 0.02 + gap),
+                             "error": abs(table[key][0]) * e, "runs": runs},
+                      0.03: {"value": table[key][0] * 1.02, "error": abs(table[key][0]) * e,
+                             "runs": runs}} for key in names}
+        g = fidelity.group_fits(fidelity.rows(ours, [0.02, 0.03]), [0.02, 0.03])["settling"]
+        assert g["best_D"] == 0.03
+        assert g["best_D_resolved"] == (len(runs) == 1)
+        assert g["resolved_dof"]["0.02"] == (1 if len(runs) == 2 else None)
+
+
 @pytest.mark.parametrize("omega,A_D,count", [(3000, 0.1, 30000), (3000, 0.2, 30000),
                                              (22, 11.5, 150000), (50, 0.1, None),
                                              (3000, 0.3, None), (22, 2.0, None)])
