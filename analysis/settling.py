@@ -108,10 +108,22 @@ def load(rundir: str | Path) -> dict:
                 D=D, L=L)
 
 
+def smooth_density(case: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(y / L, n / n_c) of load's last frame: structure.density_profile with
+    a kernel one D wide, which the rows (sqrt(3)/2 D apart) do not alias as
+    bands one row tall do where a grain's rows tilt."""
+    pos = case["traj"].pos[-1]
+    grid, n = structure.density_profile(pos[:, 1], case["D"], case["L"],
+                                        float(pos[:, 1].max() + case["D"]))
+    return grid / case["L"], n
+
+
 def statistics(case: dict) -> dict:
     """The numbers a settled bed is judged by (load's `final`), its peak
-    overlaps [D], its layers and its energy series."""
+    overlaps [D], its layers, its smooth density profile and its energy
+    series."""
     f, D, L = case["final"], case["D"], case["L"]
+    y_smooth, n_smooth = smooth_density(case)
     return {k: f[k] for k in ("bottom_density_over_nc",
                               "bottom_density_full_width_over_nc",
                               "ordered_layers", "ordered_from_floor", "filled_layers",
@@ -123,6 +135,7 @@ def statistics(case: dict) -> dict:
         "layer_density_over_nc": f["layers"].density,
         "layer_order": f["layers"].order,
         "layer_crystalline_fraction": f["layers"].crystalline,
+        "density_profile_y_over_L": y_smooth, "density_profile_over_nc": n_smooth,
         "energy_t": case["energy"][:, 0],
         "energy_ke_per_disk": case["energy"][:, 1],
     }

@@ -57,7 +57,9 @@ def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
     for case, style, label in ((run, "C0", f"e = {run['model']['e']:g}"),
                                (gas, "C3", f"e = {gas['model']['e']:g}")):
         lay = case["final"]["layers"]
-        ax_den.step(lay.density, lay.y / L, where="mid", color=style, label=label)
+        y, n = settling.smooth_density(case)
+        ax_den.plot(n, y, color=style, label=label)
+        ax_den.step(lay.density, lay.y / L, where="mid", color=style, lw=0.6, alpha=0.5)
         ax_ord.plot(lay.crystalline, lay.y / L, marker=".", color=style,
                     label=f"{label}: crystalline fraction")
         ax_ord.plot(lay.order, lay.y / L, ls=":", color=style,
@@ -65,7 +67,7 @@ def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
         t, ke = case["energy"][:, 0], case["energy"][:, 1]
         ax_ke.semilogy(t, ke, color=style, label=label)
     ax_den.axvline(1.0, color="grey", lw=0.8)
-    ax_den.set_xlabel("number density per layer / n_c")
+    ax_den.set_xlabel("number density / n_c (kernel one D wide; faint: per layer band)")
     ax_den.set_ylabel("height y / L")
     ax_den.set_title(f"(d) density; bottom 5 layers, away from walls:\n"
                      f"{run['final']['bottom_density_over_nc']:.3f} n_c", fontsize=9)
