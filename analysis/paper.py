@@ -27,7 +27,7 @@ E_VIBRATED = 0.97
 NUMBERS = {
     "ordered_layers": Number(27, "clear ordering through about 27 layers (settling)"),
     "bottom_density_over_nc": Number(0.97, "density near the bottom within a few percent "
-                                           "of n_c"),
+                                           "of n_c (0.97 is our reading of 'a few')"),
     "top_height_over_L": Number(0.85, "the top most particles lie about 85% of the way up"),
     "top_height_at_opening_over_L": Number(0.5, "fig 5: the hole is opened once the disks "
                                                 "occupy approximately the half of the box"),
