@@ -116,12 +116,16 @@ def pooled_flow_rate(t_exits: list[np.ndarray], windows: list[tuple[float, float
 def halves(t_exit: np.ndarray, t_start: float, t_end: float,
            n_blocks: int = 5) -> dict:
     """Flow rate and block error in the first and the second half of the
-    window, their difference and its standard error [1/T]."""
+    window, their difference and its standard error [1/T], and that
+    error's degrees of freedom (Welch-Satterthwaite, each half's error from
+    its n_blocks blocks counting n_blocks - 1)."""
     mid = 0.5 * (t_start + t_end)
     w1, e1 = flow_rate(t_exit, t_start, mid, n_blocks)
     w2, e2 = flow_rate(t_exit, mid, t_end, n_blocks)
+    quartic = (e1 ** 4 + e2 ** 4) / (n_blocks - 1)
     return {"W1": w1, "W1_err": e1, "W2": w2, "W2_err": e2,
-            "diff": w2 - w1, "diff_err": float(np.hypot(e1, e2))}
+            "diff": w2 - w1, "diff_err": float(np.hypot(e1, e2)),
+            "diff_dof": float((e1 ** 2 + e2 ** 2) ** 2 / quartic) if quartic > 0 else None}
 
 
 # ---- profiles across the outlet ---------------------------------------------
@@ -544,11 +548,11 @@ def rate_error(hole: dict) -> float:
 
 def unsteady_runs(hole: dict, level: float = 0.95) -> list[int]:
     """The seeds of a hole's runs whose steady window's two halves differ in
-    rate beyond their `level` interval (`hole_summary`'s halves): runs whose
-    window may hold part of a transient."""
-    z = coverage_factor(level)
+    rate beyond their `level` interval (`hole_summary`'s halves, Student's t
+    on the difference's diff_dof): runs whose window may hold part of a
+    transient."""
     return [seed for seed, h in zip(hole["seeds"], hole["halves"])
-            if abs(h["diff"]) > z * h["diff_err"]]
+            if abs(h["diff"]) > coverage_factor(level, h.get("diff_dof")) * h["diff_err"]]
 
 
 def law(holes: list[dict], g: float, D: float) -> dict:

@@ -206,17 +206,19 @@ def jam_table(ensembles: dict, n_limit: int, z: float = 1.0) -> dict:
     return data
 
 
-def fill_test(outcomes: list[Outcome], mean: float) -> dict:
+def fill_test(outcomes: list[Outcome], sizes) -> dict:
     """Whether the fill alone could end the jams of tapped runs [disks]: a
     chance of a jam per disk out set by the disks in the box alone, nil
-    below some fill and constant above it (the geometric law of `mean`,
-    the avalanches after taps). Jams were seen down to the emptiest jam's
-    fill, so that threshold is no higher; above it the unfinished stretches
-    passed `passed_above_emptiest_jam` disks without a jam, where the law
-    expects `expected_jams_there`, and Poisson's chance of none is
-    `p_no_jam_there`. Beside it, the disks in the box when each unfinished
-    stretch began and the taps before it, and the disks in the box at
-    every jam."""
+    below some fill and constant above it. Jams were seen down to the
+    emptiest jam's fill, so that threshold is no higher; above it the
+    unfinished stretches passed `passed_above_emptiest_jam` disks without a
+    jam. The chance per disk is that law's own estimate, the jams ending
+    the avalanches after taps (`sizes`, all above that fill) over every
+    disk at risk above it, theirs and the unfinished stretches'
+    (`hazard_above`); it expects `expected_jams_there` jams in those
+    disks, and Poisson's chance of none is `p_no_jam_there`. Beside it, the
+    disks in the box when each unfinished stretch began and the taps
+    before it, and the disks in the box at every jam."""
     started, taps, at_jams, passed = [], [], [], 0
     for o in outcomes:
         n_disks = o.n_out + o.n_in
@@ -232,12 +234,72 @@ def fill_test(outcomes: list[Outcome], mean: float) -> dict:
         taps.append(len(o.jams))
         if emptiest is not None:
             passed += max(0, min(o.n_out - last, n_disks - last - emptiest))
-    expected = passed / (1.0 + mean)        # the law's chance of a jam per disk out
+    # a geometric law's estimate: jams over trials, a jam or a disk out each
+    jams = len(sizes)
+    hazard = jams / (jams + float(np.sum(sizes)) + passed) if jams else 0.0
+    expected = passed * hazard
     return {"unfinished_started_with": started, "taps_before_unfinished": taps,
             "disks_in_box_at_jams": at_jams, "emptiest_jam": emptiest,
-            "passed_above_emptiest_jam": passed, "expected_jams_there": expected,
+            "passed_above_emptiest_jam": passed, "hazard_above": hazard,
+            "expected_jams_there": expected,
             "p_no_jam_there": float(np.exp(-expected)),
             "fill_alone_rejected": bool(np.exp(-expected) < TEST_LEVEL)}
+
+
+def _hazard_lr(jams: int, complete: float, unfinished: float) -> float:
+    """2 log of the likelihood ratio [-] between a chance of a jam per disk
+    out for the complete avalanches after taps (jams over their jams and
+    disks) with none in the unfinished stretches, and one chance for both
+    (the geometric law with the unfinished stretches censored: jams over
+    every jam and disk)."""
+    if jams == 0 or unfinished == 0:
+        return 0.0
+
+    def loglike(p, disks):
+        return jams * np.log(p) + (disks * np.log1p(-p) if disks else 0.0)
+    p1 = jams / (jams + complete)
+    p0 = jams / (jams + complete + unfinished)
+    return float(2.0 * (loglike(p1, complete) - loglike(p0, complete + unfinished)))
+
+
+def constant_hazard_test(outcomes: list[Outcome], draws: int = KS_DRAWS,
+                         seed: int = 20260426) -> dict | None:
+    """Whether the chance of a jam per disk out is one and the same over the
+    runs that ended flowing, after their first jam [disks]: the likelihood
+    ratio of _hazard_lr, its p-value a Monte Carlo test under that one
+    chance (its censored estimate, `hazard_constant`): each run given its
+    disks out after its first jam, cut at geometric avalanches until they
+    run out, `draws` times, the observed counted among them. None with no
+    such run or no jam after a tap."""
+    budgets, jams, complete, unfinished = [], 0, 0.0, 0.0
+    for o in outcomes:
+        cut = stretches(o)
+        if o.jammed or cut.first is None:
+            continue
+        budgets.append(o.n_out - cut.first)
+        jams += len(cut.after_taps)
+        complete += sum(cut.after_taps)
+        unfinished += cut.unfinished
+    if not budgets or jams == 0:
+        return None
+    observed = _hazard_lr(jams, complete, unfinished)
+    p0 = jams / (jams + complete + unfinished)
+    rng = np.random.default_rng(seed)
+    beyond = 0
+    for _ in range(draws):
+        j = c = u = 0
+        for budget in budgets:
+            out = 0
+            while True:
+                size = int(rng.geometric(p0)) - 1
+                if out + size >= budget:
+                    u += budget - out
+                    break
+                j, c, out = j + 1, c + size, out + size
+        beyond += _hazard_lr(j, c, u) >= observed - 1e-9
+    return {"hazard_lr": observed, "hazard_p": float((1 + beyond) / (1 + draws)),
+            "hazard_draws": draws, "hazard_constant": p0,
+            "hazard_after_taps": jams / (jams + complete), "hazard_runs": len(budgets)}
 
 
 def avalanche_table(outcomes: list[Outcome]) -> dict:
@@ -248,9 +310,10 @@ def avalanche_table(outcomes: list[Outcome]) -> dict:
     Apart from them: the first avalanches, from the hole's opening in the
     settled bed, with their mean and the Mann-Whitney p-value of their
     difference from the others (two-sided); and the unfinished stretches of
-    the runs that ended flowing, lower bounds, each with its probability
-    under the fitted law (P(size >= stretch)). Per run: its jams, disks out,
-    whether it ended jammed, and its stretches."""
+    the runs that ended flowing, lower bounds, with the test of one chance
+    of a jam per disk over them and the avalanches after taps
+    (constant_hazard_test) and of the fill alone (fill_test). Per run: its
+    jams, disks out, whether it ended jammed, and its stretches."""
     from scipy.stats import mannwhitneyu
     after, first, unfinished, per_run = [], [], [], []
     for outcome in outcomes:
@@ -273,17 +336,16 @@ def avalanche_table(outcomes: list[Outcome]) -> dict:
         out["smallest_avalanche"] = int(min(after))
         out["expected_below_smallest"] = float(
             len(after) * (1.0 - geometric_survival(min(after), mean)))
-        out["unfinished_probability"] = [float(geometric_survival(u, mean))
-                                         for u in unfinished]
         out["test_level"] = TEST_LEVEL
         out["geometric_rejected"] = out["ks_p"] < TEST_LEVEL
-        # every unfinished stretch beyond every avalanche, and each unlikely
-        # under the law: the chance of a jam per disk out falls late in a run
-        out["jam_rate_falls"] = bool(unfinished) and (
-            min(unfinished) > max(after)
-            and max(out["unfinished_probability"]) < TEST_LEVEL)
+        hazard = constant_hazard_test(outcomes)
+        if hazard is not None:
+            out |= hazard
+            # no jam in the unfinished stretches, so a rejection says the
+            # chance of a jam per disk out falls in a run's last stretch
+            out["jam_rate_falls"] = hazard["hazard_p"] < TEST_LEVEL
     if len(after) >= 2 and unfinished and all(o.n_in is not None for o in outcomes):
-        out |= fill_test(outcomes, out["mean_avalanche"])
+        out |= fill_test(outcomes, after)
     if len(first) >= 2:
         out["mean_first_avalanche"], out["mean_first_avalanche_err"] = mean_size(first)
         if len(after) >= 2:

@@ -196,13 +196,15 @@ def least_dof(parts: list[tuple[float, int]]) -> int | None:
 def group_fits(table: list[dict], diameters: list[float], level: float = 0.95) -> dict:
     """Per scene (paper.GROUPS): the mean |ours / paper - 1| of its numbers
     at each D with its standard error (each number's error over |paper|,
-    added in quadrature over the numbers, which rest on separate runs), the
+    added in quadrature over the numbers as if independent: where numbers
+    share runs the error is understated, which the t on least_dof below
+    offsets in part only), the
     D where it is least, whether that D is resolved (its mean below every
     other D's by more than the `level` interval of the difference: Student's
     t on least_dof of the errors, each number's counting its seeds' n - 1,
     as the rows' own intervals do, and a one-run error, the run's own, as
-    known; `resolved_dof`), and the numbers whose own nearest D is that
-    one. Dimensionless."""
+    known; `resolved_dof`; against each other D alone, `resolved_against`),
+    and the numbers whose own nearest D is that one. Dimensionless."""
     by_name = {r["number"]: r for r in table}
     out = {}
     for scene, names in paper.GROUPS.items():
@@ -222,10 +224,12 @@ def group_fits(table: list[dict], diameters: list[float], level: float = 0.95) -
                 else float("nan")
         best = min(dev, key=lambda k: dev[k] if np.isfinite(dev[k]) else np.inf)
         dofs = {k: least_dof(parts[k] + parts[best]) for k in dev if k != best}
-        resolved = all(dev[k] - dev[best] > results.coverage_factor(level, dofs[k])
-                       * np.hypot(err[k], err[best]) for k in dofs)
+        against = {k: bool(dev[k] - dev[best] > results.coverage_factor(level, dofs[k])
+                           * np.hypot(err[k], err[best])) for k in dofs}
+        resolved = all(against.values())
         out[scene] = {"numbers": [r["number"] for r in mine], "mean_abs_deviation": dev,
                       "mean_abs_deviation_err": err, "best_D": float(best),
                       "best_D_resolved": bool(resolved), "resolved_dof": dofs,
+                      "resolved_against": against,
                       "agreeing": [r["number"] for r in mine if f"{r['best_D']:g}" == best]}
     return out

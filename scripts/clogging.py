@@ -96,10 +96,10 @@ def draw_order(ax_o, data: dict) -> None:
     ax_o.plot([], [], "^", color="tab:red", ms=6,
               label="unfinished: the run ended flowing (at least)")
     flowing = sum(not run["jammed_at_end"] for run in data["stir_runs"])
-    if data.get("unfinished_probability"):
-        ax_o.set_title(f"{flowing} of {len(data['stir_runs'])} runs end flowing; under the "
-                       "geometric law each unfinished stretch\nis at most "
-                       f"{max(data['unfinished_probability']):.2g} likely", fontsize=9)
+    if "hazard_p" in data:
+        ax_o.set_title(f"{flowing} of {len(data['stir_runs'])} runs end flowing; one chance of "
+                       "a jam per disk after the first jam:\nMonte Carlo p = "
+                       f"{data['hazard_p']:.2g} ({data['hazard_draws']} draws)", fontsize=9)
     ax_o.set_xlabel("place in the run (1: from the opening; k: after tap k - 1)")
     ax_o.set_ylabel("disks out [disks]")
     ax_o.legend(fontsize=8)

@@ -117,12 +117,18 @@ def test_errors_scale_with_a_scatter_beyond_the_error_bars():
 def test_a_holes_error_is_the_larger_and_unsteady_runs_are_named():
     """rate_error takes the larger of the blocked-window error and the seeds'
     scatter; unsteady_runs names the seeds whose window halves differ beyond
-    their 95% interval (2.5 errors apart, not 1.5)."""
-    hole = {"W_err": 3.0, "W_err_over_runs": 5.0, "seeds": [11, 13],
-            "halves": [{"diff": 25.0, "diff_err": 10.0}, {"diff": -15.0, "diff_err": 10.0}]}
+    their 95% interval: 2.5 errors apart, not 1.5, on a normal error; on 8
+    degrees of freedom (Student's t 2.31) 2.2 errors apart is not beyond."""
+    hole = {"W_err": 3.0, "W_err_over_runs": 5.0, "seeds": [11, 13, 17],
+            "halves": [{"diff": 25.0, "diff_err": 10.0}, {"diff": -15.0, "diff_err": 10.0},
+                       {"diff": 22.0, "diff_err": 10.0, "diff_dof": 8.0}]}
     assert beverloo.rate_error(hole) == 5.0
     assert beverloo.rate_error({"W_err": 3.0}) == 3.0
     assert beverloo.unsteady_runs(hole) == [11]
+    # each half's error from 5 blocks: Welch's count of the difference's lies
+    # between one half's 4 and the two halves' 8
+    exits = np.sort(np.random.default_rng(2).uniform(0.0, 1.0, 2000))
+    assert 4.0 <= beverloo.halves(exits, 0.0, 1.0, 5)["diff_dof"] <= 8.0
 
 
 def test_the_law_is_fitted_again_without_each_hole():

@@ -128,9 +128,10 @@ def test_the_avalanche_table_keeps_first_avalanches_and_unfinished_stretches_apa
     avalanches of 30-60 after taps, each run ending flowing after 400 more
     (or ending jammed): the first differ from the rest, the mean is taken
     over those after taps only, and the unfinished stretches, far beyond
-    them and each unlikely under their law, say that the chance of a jam
-    falls in a run's last stretch; with short unfinished stretches it is
-    not said."""
+    them, rule out one chance of a jam per disk (its censored estimate:
+    jams over jams, disks of the avalanches and disks of the unfinished
+    stretches of the two runs that ended flowing): the chance falls in a
+    run's last stretch; with short unfinished stretches it is not said."""
     runs = [clogging.Outcome(False, 492, 6.0, (2, 32, 92)),
             clogging.Outcome(False, 548, 6.0, (3, 43, 98, 148)),
             clogging.Outcome(True, 148, 6.0, (4, 39, 84))]
@@ -140,34 +141,62 @@ def test_the_avalanche_table_keeps_first_avalanches_and_unfinished_stretches_apa
     assert table["unfinished_stretches"] == [400, 400]
     assert table["mean_avalanche"] == pytest.approx(np.mean([30, 60, 40, 55, 50, 35, 45, 64]))
     assert table["first_differs"] and table["jam_rate_falls"]
-    assert table["unfinished_probability"][0] == pytest.approx(
-        clogging.geometric_survival(400, table["mean_avalanche"]))
+    assert table["hazard_runs"] == 2
+    assert table["hazard_constant"] == pytest.approx(5 / (5 + 30 + 60 + 40 + 55 + 50 + 800))
     short = clogging.avalanche_table([clogging.Outcome(False, 130, 6.0, (2, 32, 92)),
                                       clogging.Outcome(False, 160, 6.0, (3, 43, 98, 148))])
     assert short["unfinished_stretches"] == [38, 12] and not short["jam_rate_falls"]
 
 
 def test_a_fill_threshold_is_ruled_out_by_long_stretches_in_a_full_box():
-    """Boxes of 400 disks. The emptiest jam comes with 300 disks in the box
-    (a run jammed at 100 out): a run that jams at its opening and then
-    flows 350 disks passes 100 of them above that fill without a jam, and
-    one whose last jam is at 120 passes none there; at a mean avalanche of
-    24 the law expects 100 / 25 = 4 jams: Poisson's chance of none e^-4,
-    below the level. With a stretch that starts at the emptiest jam's
-    fill alone, nothing is passed above it and nothing is ruled out."""
-    runs = [clogging.Outcome(False, 350, 6.0, (0,), 50),
-            clogging.Outcome(False, 300, 6.0, (40, 100), 100),
-            clogging.Outcome(True, 100, 3.0, (30,), 300)]
-    table = clogging.fill_test(runs, 24.0)
-    assert table["emptiest_jam"] == 300
-    assert table["unfinished_started_with"] == [400, 300]
-    assert table["taps_before_unfinished"] == [1, 2]
-    assert table["passed_above_emptiest_jam"] == 100
-    assert table["expected_jams_there"] == pytest.approx(4.0)
-    assert table["p_no_jam_there"] == pytest.approx(np.exp(-4.0))
+    """Boxes of 400 disks. One run jams every 5 disks up to 30 out, so the
+    emptiest jam comes with 370 in the box, and then runs out of time; three
+    runs jam at their opening and then flow 350 disks, passing 30 each above
+    that fill without a jam: 90 disks. The law's chance per disk counts
+    every disk at risk above it, 5 jams over 5 + 25 + 90, so it expects
+    90 / 24 = 3.75 jams there: Poisson's chance of none e^-3.75, below the
+    level. With one such run (30 disks, a chance 5 / 60) it expects 2.5:
+    e^-2.5 is above it, and nothing is ruled out."""
+    steady = clogging.Outcome(False, 100, 6.0, (5, 10, 15, 20, 25, 30), 300)
+    opened = clogging.Outcome(False, 350, 6.0, (0,), 50)
+    sizes = [5] * 5
+    table = clogging.fill_test([steady] + [opened] * 3, sizes)
+    assert table["emptiest_jam"] == 370
+    assert table["unfinished_started_with"] == [370, 400, 400, 400]
+    assert table["taps_before_unfinished"] == [6, 1, 1, 1]
+    assert table["passed_above_emptiest_jam"] == 90
+    assert table["hazard_above"] == pytest.approx(5 / 120)
+    assert table["expected_jams_there"] == pytest.approx(3.75)
+    assert table["p_no_jam_there"] == pytest.approx(np.exp(-3.75))
     assert table["fill_alone_rejected"]
-    alone = clogging.fill_test(runs[1:], 24.0)
-    assert alone["passed_above_emptiest_jam"] == 0 and not alone["fill_alone_rejected"]
+    one = clogging.fill_test([steady, opened], sizes)
+    assert one["expected_jams_there"] == pytest.approx(2.5)
+    assert not one["fill_alone_rejected"]
+
+
+def test_one_chance_of_a_jam_is_kept_at_its_level_and_rejected_when_runs_stop_jamming():
+    """Runs drawn from one chance of a jam per disk (1 in 20, 100 disks out
+    after the first jam, 5 runs): over 60 such sets the Monte Carlo test
+    rejects at 0.05 in no more than 15% of them (5% expected; the binomial's
+    3 sigma on 60). Runs whose last 300 disks never jam, after avalanches of
+    about 20, are rejected."""
+    rng = np.random.default_rng(23)
+
+    def run(last_free: int = 0) -> clogging.Outcome:
+        jams, out = [3], 3
+        while True:
+            size = int(rng.geometric(0.05)) - 1
+            if out + size >= 103:
+                break
+            out += size
+            jams.append(out)
+        n_out = 103 + last_free
+        return clogging.Outcome(False, n_out, 6.0, tuple(jams), 400 - n_out)
+    rejected = [clogging.constant_hazard_test([run() for _ in range(5)], draws=99,
+                                              seed=k)["hazard_p"] < 0.05 for k in range(60)]
+    assert np.mean(rejected) <= 0.15
+    stopped = clogging.constant_hazard_test([run(300) for _ in range(5)], draws=199)
+    assert stopped["hazard_p"] < 0.01
 
 
 def test_hole_jams_counts_per_hole_with_wilson_intervals():

@@ -86,6 +86,7 @@ def test_a_scenes_best_D_from_two_seeds_needs_students_t():
         g = fidelity.group_fits(fidelity.rows(ours, [0.02, 0.03]), [0.02, 0.03])["settling"]
         assert g["best_D"] == 0.03
         assert g["best_D_resolved"] == (len(runs) == 1)
+        assert g["resolved_against"] == {"0.02": len(runs) == 1}
         assert g["resolved_dof"]["0.02"] == (1 if len(runs) == 2 else None)
 
 
