@@ -469,12 +469,16 @@ def bulk_number_density(run: SiloRun, t0: float) -> float:
     return float(np.mean(phi) / (np.pi * R ** 2))
 
 
+def startup_time(run: SiloRun, scale: float = SKIP_SCALE) -> float:
+    """The flow's start-up [T]: scale sqrt(A/g), A = a D (the flow out of the
+    fresh crystalline bed settled within about sqrt(A/g) in small silos,
+    a = 8-16 D)."""
+    return float(scale * np.sqrt(run.a * run.model["D"] / run.model["g"]))
+
+
 def t_skip(run: SiloRun, scale: float = SKIP_SCALE) -> float:
-    """Start of the steady window [T]: scale sqrt(A/g), at most t_end/2
-    (the flow out of the fresh crystalline bed settled within about
-    sqrt(A/g) in small silos, a = 8-16 D)."""
-    A = run.a * run.model["D"]
-    return float(min(scale * np.sqrt(A / run.model["g"]), 0.5 * run.t_end))
+    """Start of the steady window [T]: the start-up, at most t_end/2."""
+    return float(min(startup_time(run, scale), 0.5 * run.t_end))
 
 
 def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
@@ -522,8 +526,7 @@ def hole_summary(runs: list[SiloRun], scale: float = SKIP_SCALE) -> dict:
         "peak_overlap_disk_wall_over_D": max(row["peak_overlap_disk_wall_over_D"]
                                              for row in rows),
         "t_skip": [row["t_skip"] for row in rows], "t_end": [row["t_end"] for row in rows],
-        "t_skip_uncapped": [scale * float(np.sqrt(r.a * r.model["D"] / r.model["g"]))
-                            for r in runs],
+        "t_skip_uncapped": [startup_time(r, scale) for r in runs],
     }
     summary["rate_error"] = rate_error(summary)
     summary["unsteady_seeds"] = unsteady_runs(summary)
@@ -569,7 +572,7 @@ def law(holes: list[dict], g: float, D: float) -> dict:
     v0 = np.array([h["v0"] for h in holes])
     v0_err = np.array([h["v0_err"] for h in holes])
     without = []
-    for k in range(len(a)) if len(a) >= 5 else []:
+    for k in range(len(a)):   # a fit that cannot be made (too few holes) is left out
         keep = np.arange(len(a)) != k
         f = fit_or_none(a[keep], W[keep], W_err[keep], n_b, g, D, None)
         if f is not None:

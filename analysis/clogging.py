@@ -140,6 +140,14 @@ def survival(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return s, 1.0 - np.arange(len(s)) / len(s)
 
 
+def jam_chance(jams: float, disks: float) -> float:
+    """The chance of a jam per disk out [-] that a geometric law of
+    avalanches gives, estimated from `jams` jams among `disks` disks out:
+    jams over trials, a jam or a disk out each (with disks / jams the
+    sizes' mean, 1 / (1 + mean))."""
+    return float(jams / (jams + disks))
+
+
 def geometric_survival(s, mean: float) -> np.ndarray:
     """P(size >= s) of the geometric law on 0, 1, 2, ... disks with this
     mean [disks], the exponential law of a whole number of disks (a jam
@@ -173,7 +181,7 @@ def geometric_ks(sizes, draws: int = KS_DRAWS, seed: int = 20260425) -> tuple[fl
         raise ValueError("need two or more whole, non-negative sizes")
     distance = _ks_geometric(observed)
     rng = np.random.default_rng(seed)
-    success = 1.0 / (1.0 + observed.mean())    # the chance of a jam per disk out
+    success = jam_chance(len(observed), observed.sum())
     samples = np.sort(rng.geometric(success, size=(draws, len(observed))) - 1.0, axis=1)
     # a tolerance for the round-off of equal distances
     beyond = sum(_ks_geometric(row) >= distance - 1e-12 for row in samples)
@@ -227,16 +235,14 @@ def fill_test(outcomes: list[Outcome], sizes) -> dict:
             at_jams.append(n_disks - o.n_out)
     emptiest = min(at_jams) if at_jams else None
     for o in outcomes:
-        if o.jammed:
+        unfinished = stretches(o).unfinished
+        if unfinished is None:
             continue
-        n_disks, last = o.n_out + o.n_in, (o.jams[-1] if o.jams else 0)
-        started.append(n_disks - last)
+        started.append(o.n_in + unfinished)     # the disks in the box at its start
         taps.append(len(o.jams))
         if emptiest is not None:
-            passed += max(0, min(o.n_out - last, n_disks - last - emptiest))
-    # a geometric law's estimate: jams over trials, a jam or a disk out each
-    jams = len(sizes)
-    hazard = jams / (jams + float(np.sum(sizes)) + passed) if jams else 0.0
+            passed += max(0, min(unfinished, o.n_in + unfinished - emptiest))
+    hazard = jam_chance(len(sizes), float(np.sum(sizes)) + passed) if len(sizes) else 0.0
     expected = passed * hazard
     return {"unfinished_started_with": started, "taps_before_unfinished": taps,
             "disks_in_box_at_jams": at_jams, "emptiest_jam": emptiest,
@@ -257,9 +263,8 @@ def _hazard_lr(jams: int, complete: float, unfinished: float) -> float:
 
     def loglike(p, disks):
         return jams * np.log(p) + (disks * np.log1p(-p) if disks else 0.0)
-    p1 = jams / (jams + complete)
-    p0 = jams / (jams + complete + unfinished)
-    return float(2.0 * (loglike(p1, complete) - loglike(p0, complete + unfinished)))
+    return float(2.0 * (loglike(jam_chance(jams, complete), complete)
+                        - loglike(jam_chance(jams, complete + unfinished), complete + unfinished)))
 
 
 def constant_hazard_test(outcomes: list[Outcome], draws: int = KS_DRAWS,
@@ -283,7 +288,7 @@ def constant_hazard_test(outcomes: list[Outcome], draws: int = KS_DRAWS,
     if not budgets or jams == 0:
         return None
     observed = _hazard_lr(jams, complete, unfinished)
-    p0 = jams / (jams + complete + unfinished)
+    p0 = jam_chance(jams, complete + unfinished)
     rng = np.random.default_rng(seed)
     beyond = 0
     for _ in range(draws):
@@ -299,7 +304,7 @@ def constant_hazard_test(outcomes: list[Outcome], draws: int = KS_DRAWS,
         beyond += _hazard_lr(j, c, u) >= observed - 1e-9
     return {"hazard_lr": observed, "hazard_p": float((1 + beyond) / (1 + draws)),
             "hazard_draws": draws, "hazard_constant": p0,
-            "hazard_after_taps": jams / (jams + complete), "hazard_runs": len(budgets)}
+            "hazard_after_taps": jam_chance(jams, complete), "hazard_runs": len(budgets)}
 
 
 def avalanche_table(outcomes: list[Outcome]) -> dict:

@@ -50,15 +50,17 @@ def draw_beds(axes, run: dict, gas: dict, t_settle: float):
     return gas_time
 
 
-def draw_profiles(axes, run: dict, gas: dict, t_settle: float) -> None:
-    """(d) density and (e) order per layer, (f) kinetic energy."""
+def draw_profiles(axes, run: dict, gas: dict, stats: tuple[dict, dict],
+                  t_settle: float) -> None:
+    """(d) density and (e) order per layer, (f) kinetic energy; `stats` the
+    two beds' settling.statistics (their smooth density profiles)."""
     ax_den, ax_ord, ax_ke = axes
     L = run["L"]
-    for case, style, label in ((run, "C0", f"e = {run['model']['e']:g}"),
-                               (gas, "C3", f"e = {gas['model']['e']:g}")):
+    for case, stat, style, label in ((run, stats[0], "C0", f"e = {run['model']['e']:g}"),
+                                     (gas, stats[1], "C3", f"e = {gas['model']['e']:g}")):
         lay = case["final"]["layers"]
-        y, n = settling.smooth_density(case)
-        ax_den.plot(n, y, color=style, label=label)
+        ax_den.plot(stat["density_profile_over_nc"], stat["density_profile_y_over_L"],
+                    color=style, label=label)
         ax_den.step(lay.density, lay.y / L, where="mid", color=style, lw=0.6, alpha=0.5)
         ax_ord.plot(lay.crystalline, lay.y / L, marker=".", color=style,
                     label=f"{label}: crystalline fraction")
@@ -114,11 +116,12 @@ def main(stem: str, runs: dict, facts: dict) -> None:
     fig = plt.figure(figsize=(13, 9), layout="constrained")
     grid = fig.add_gridspec(2, 3)
     gas_time = draw_beds([fig.add_subplot(grid[0, k]) for k in range(3)], run, gas, t_settle)
-    draw_profiles([fig.add_subplot(grid[1, k]) for k in range(3)], run, gas, t_settle)
+    settled, elastic = settling.statistics(run), settling.statistics(gas)
+    draw_profiles([fig.add_subplot(grid[1, k]) for k in range(3)], run, gas,
+                  (settled, elastic), t_settle)
     fig.suptitle(f"Settling under gravity, g = {run['model']['g']:g}, D = {D:g} L "
                  f"(alpha = mgD/kT = {run['model']['g'] * D:g}); "
                  f"{run['record']['engine']}", fontsize=11)
-    settled = settling.statistics(run)
     figio.save(fig, stem, {
         **{k: settled[k] for k in ("bottom_density_over_nc", "ordered_layers",
                                    "ordered_from_floor", "top_height_over_L")},
@@ -133,7 +136,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                             "min_solid_bonds": structure.MIN_SOLID_BONDS,
                             "ordered_fraction": structure.ORDERED_FRACTION},
         "settled": settled,
-        "elastic": settling.statistics(gas) | {"e": gas["model"]["e"], "t_end": gas_time},
+        "elastic": elastic | {"e": gas["model"]["e"], "t_end": gas_time},
         "frame_times": frame_times,
     })
 
