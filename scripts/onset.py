@@ -67,7 +67,7 @@ def draw_curve(axes, c: dict, path: str, floor: str, facts: dict) -> None:
               color=FLOOR_COLOURS[floor], marker=marker, ls="none", mfc="none")
 
 
-def label_axes(axes) -> None:
+def label_axes(axes, window: float) -> None:
     ax_x, ax_T, ax_w, ax_v = axes
     ax_v.set_xlabel("floor top speed A omega / sqrt(g D)")
     ax_v.set_ylabel("centre-of-mass rise [%] (second half)")
@@ -79,7 +79,7 @@ def label_axes(axes) -> None:
     ax_x.set_ylabel("bed expansion [%] (second half of the run)")
     ax_T.set_ylabel("granular temperature kT (second half)")
     ax_T.set_yscale("log")
-    ax_w.set_ylabel("omega tau_c = omega / collision rate (last 0.02 tau)")
+    ax_w.set_ylabel(f"omega tau_c = omega / collision rate (last {window:g} tau)")
     ax_w.set_yscale("log")
     ax_w.axhline(1.0, color="k", lw=0.8, ls=":")
     ax_x.legend(fontsize=7)
@@ -89,17 +89,23 @@ def label_axes(axes) -> None:
 
 
 def main(stem: str, runs: dict, facts: dict) -> None:
-    rows = []
+    rows, windows = [], set()
     for role, d in runs.items():
         path, floor, _ = role.split("/")
         s, _, model, scene = vibration.load(d)
         s["collision_events_rate"] = vibration.window_collision_rate(d)[0]
+        windows.add(trajectory.read_printed(d, "VIBRATE CONTACTS")["window"])
         if scene["floor"] != floor:
             raise trajectory.DataError(f"{d}: role {role} is a {floor} floor, the run's is "
                                        f"{scene['floor']}")
         rows.append((path, floor, s, scene, model, trajectory.read_run(d)))
+    if len(windows) != 1:
+        raise trajectory.DataError(f"the onset runs count collisions over different windows: "
+                                   f"{sorted(windows)}")
+    window = windows.pop()
     fig, axes = plt.subplots(1, 4, figsize=(21, 4.8), layout="constrained")
     data = {"fixed_omega": facts["omega"], "fixed_A_over_D": facts["A_over_D"],
+            "contacts_window": window,
             "at_rest_T": AT_REST_T, "kT_cuts": list(KT_CUTS),
             "curves": {}, "engines": figio.engines([r[5] for r in rows])}
     for path in PATH_STYLES:
@@ -115,7 +121,7 @@ def main(stem: str, runs: dict, facts: dict) -> None:
                 "onset": vibration.onset_bracket(c["Gamma"], c["T"] >= AT_REST_T),
                 "onset_by_cut": {f"{cut:g}": vibration.onset_bracket(c["Gamma"], c["T"] >= cut)
                                  for cut in KT_CUTS}}
-    label_axes(axes)
+    label_axes(axes, window)
     fig.suptitle("Onset of fluidization along fixed omega and fixed A", fontsize=11)
     figio.save(fig, stem, data)
 
